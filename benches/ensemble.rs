@@ -68,7 +68,7 @@ fn grid(speeds: usize) -> Vec<Case> {
         turn: Turn::Left,
         cant: CantRule::default(),
         distance_m: 1000.0,
-        dt_s: 1e-4,
+        dt: railstab::simulate::StepRule::Fixed(1e-4),
     }
     .cases()
     .unwrap()

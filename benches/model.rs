@@ -8,7 +8,7 @@ use railstab::integrate::Rk4;
 use railstab::model::stationary::stationary_state;
 use railstab::model::{wheelset, N_STATE, WS_Y};
 use railstab::profile::{resolve, ProfileKind};
-use railstab::simulate::{Simulation, DEFAULT_DT_S};
+use railstab::simulate::{Simulation, MAX_AUTO_DT_S};
 use railstab::track::Track;
 use railstab::vehicle::Vehicle;
 use std::hint::black_box;
@@ -54,7 +54,7 @@ fn parts(c: &mut Criterion) {
     let mut rk4 = Rk4::<f64>::new(N_STATE);
     let mut state = x.clone();
     c.bench_function("rk4 step f64", |b| {
-        b.iter(|| rk4.step(&model, 0.0, DEFAULT_DT_S, black_box(&mut state)))
+        b.iter(|| rk4.step(&model, 0.0, MAX_AUTO_DT_S, black_box(&mut state)))
     });
 }
 

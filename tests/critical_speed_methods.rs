@@ -4,7 +4,7 @@
 
 use railstab::analysis::critical::{critical_speeds, is_hunting, SweepPoint, MIN_HUNTING_PTP_M};
 use railstab::ensemble::{Case, Simulator};
-use railstab::simulate::{ramp_critical_speed, RampCase, Simulation, DEFAULT_DT_S};
+use railstab::simulate::{ramp_critical_speed, RampCase, Simulation, StepSize};
 use railstab::track::{CantRule, Track, Turn};
 use railstab::vehicle::Vehicle;
 
@@ -12,7 +12,7 @@ fn simulation() -> Simulation {
     Simulation::from_profiles(Vehicle::hsfv1(), "s1002", "uic60").unwrap()
 }
 
-fn case(v: f64, y0: f64, initial_state: Option<Vec<f64>>) -> Case {
+fn case(sim: &Simulation, v: f64, y0: f64, initial_state: Option<Vec<f64>>) -> Case {
     Case {
         v_mps: v,
         radius_m: f64::INFINITY,
@@ -21,7 +21,7 @@ fn case(v: f64, y0: f64, initial_state: Option<Vec<f64>>) -> Case {
         y0_m: y0,
         yaw0_rad: 0.0,
         distance_m: 2000.0,
-        dt_s: DEFAULT_DT_S,
+        dt_s: sim.step_rule(StepSize::Auto).dt_at(v),
         initial_state,
     }
 }
@@ -34,7 +34,7 @@ fn sweep_ramp_and_continuation_agree_on_v_n() {
     let sweep: Vec<SweepPoint> = speeds
         .iter()
         .map(|&v| {
-            let s = sim.simulate(&case(v, 0.0045, None));
+            let s = sim.simulate(&case(&sim, v, 0.0045, None));
             SweepPoint {
                 v_mps: v,
                 class: s.class(),
@@ -50,7 +50,7 @@ fn sweep_ramp_and_continuation_agree_on_v_n() {
             v_to_mps: 12.0,
             rate_per_m: 0.5e-3,
             y0_m: 0.0045,
-            dt_s: DEFAULT_DT_S,
+            dt_s: sim.step_rule(StepSize::Auto).dt_at(12.0),
         })
         .unwrap();
     let v_ramp = ramp_critical_speed(&ramp, MIN_HUNTING_PTP_M).expect("ramp v_n");
@@ -58,6 +58,7 @@ fn sweep_ramp_and_continuation_agree_on_v_n() {
     let mut v_cont = None;
     for &v in speeds.iter().rev() {
         let s = sim.simulate(&case(
+            &sim,
             v,
             if state.is_none() { 0.0045 } else { 0.0 },
             state.clone(),

@@ -9,7 +9,7 @@ use railstab::integrate::{run_adaptive, Control, DopriOptions};
 use railstab::model::stationary::stationary_state;
 use railstab::model::{wheelset, WS_Y};
 use railstab::profile::{resolve, ProfileKind};
-use railstab::simulate::{Precision, RunCase, Simulation, DEFAULT_DT_S};
+use railstab::simulate::{Precision, RunCase, Simulation, StepSize};
 use railstab::track::{CantRule, Track, Turn};
 use railstab::vehicle::Vehicle;
 use std::sync::OnceLock;
@@ -26,7 +26,7 @@ fn case(track: Track, v: f64, y0: f64, distance: f64) -> RunCase {
         y0_m: y0,
         yaw0_rad: 0.0,
         distance_m: distance,
-        dt_s: DEFAULT_DT_S,
+        dt_s: hsfv1().step_rule(StepSize::Auto).dt_at(v),
         precision: Precision::F64,
     }
 }
@@ -159,17 +159,16 @@ fn conical_wheelset_follows_klingel() {
     );
 }
 
-#[test]
-fn step_halving_and_dormand_prince_agree() {
+/// Runs `base` at its step and at half of it; asserts the lead wheelset's series (every
+/// 0.5 m) agree within 1 % of its largest |y|; returns the base series and that scale.
+fn assert_step_halving(base: &RunCase) -> (Vec<f64>, f64) {
     let sim = hsfv1();
-    let v = 50.0;
-    let base = case(Track::straight(), v, 0.0045, 80.0);
     let half = RunCase {
-        dt_s: 0.5 * DEFAULT_DT_S,
+        dt_s: 0.5 * base.dt_s,
         ..base.clone()
     };
     let (a, b) = (
-        sim.run(&base, Some(0.5)).unwrap(),
+        sim.run(base, Some(0.5)).unwrap(),
         sim.run(&half, Some(0.5)).unwrap(),
     );
     let (ya, yb) = (
@@ -182,7 +181,58 @@ fn step_halving_and_dormand_prince_agree() {
         .zip(&yb)
         .map(|(p, q)| (p - q).abs())
         .fold(0.0, f64::max);
-    assert!(worst < 0.01 * scale, "dt vs dt/2: {worst} of {scale}");
+    let v = base.speed_mps;
+    assert!(
+        worst < 0.01 * scale,
+        "{v} m/s, dt {} vs dt/2: {worst} of {scale}",
+        base.dt_s
+    );
+    (ya, scale)
+}
+
+/// The automatic step at low speed, where the creep-damped modes set it (1.5e-4 s at
+/// 5 m/s, 3.1e-4 s at 10 m/s): halving it changes the run's metrics (max, min, p-t-p,
+/// frequency over the tail) by less than 1 %.
+#[test]
+fn automatic_step_is_converged_at_low_speed() {
+    let sim = hsfv1();
+    for (v, distance) in [(5.0, 80.0), (10.0, 250.0)] {
+        let base = case(Track::straight(), v, 0.0045, distance);
+        assert!(base.dt_s < railstab::simulate::MAX_AUTO_DT_S);
+        let half = RunCase {
+            dt_s: 0.5 * base.dt_s,
+            ..base.clone()
+        };
+        let (a, b) = (
+            sim.run(&base, None).unwrap().classification,
+            sim.run(&half, None).unwrap().classification,
+        );
+        assert_eq!(a.class, b.class, "{v} m/s");
+        let scale = a.y_absmax_m;
+        let pairs = [
+            ("y_max", a.y_max_m, b.y_max_m, scale),
+            ("y_min", a.y_min_m, b.y_min_m, scale),
+            ("ptp", a.ptp_m, b.ptp_m, scale),
+            (
+                "frequency",
+                a.frequency_hz.unwrap_or(0.0),
+                b.frequency_hz.unwrap_or(0.0),
+                0.0,
+            ),
+        ];
+        for (name, p, q, scale) in pairs {
+            let tolerance = 0.01 * p.abs().max(scale);
+            assert!((p - q).abs() <= tolerance, "{v} m/s {name}: {p} vs {q}");
+        }
+    }
+}
+
+#[test]
+fn step_halving_and_dormand_prince_agree() {
+    let sim = hsfv1();
+    let v = 50.0;
+    let base = case(Track::straight(), v, 0.0045, 80.0);
+    let (ya, scale) = assert_step_halving(&base);
     // Dormand-Prince reference on the same initial state, sampled every 0.5 m.
     let track = sim.track_case(&base.track, v).unwrap();
     let model = sim.model(&track);

@@ -8,7 +8,7 @@ use crate::analysis::critical::{critical_speeds, CriticalSpeeds, SweepPoint};
 use crate::ensemble::{case::format_radius, parse_range, run_batch, BatchResults, Case, Summary};
 use crate::error::InputError;
 use crate::report::{svg, Panel, Series, Style};
-use crate::simulate::DEFAULT_DT_S;
+use crate::simulate::StepSize;
 use crate::track::parse_radius;
 use clap::Args;
 use std::io::Write;
@@ -25,9 +25,10 @@ pub struct SweepArgs {
     /// Distance of every run [m].
     #[arg(long, default_value_t = 2000.0)]
     pub distance: f64,
-    /// Integration step [s].
-    #[arg(long, default_value_t = DEFAULT_DT_S)]
-    pub dt: f64,
+    /// Integration step [s], or `auto`: chosen per speed so that the fastest creep-damped
+    /// mode is resolved (see the README, "time step").
+    #[arg(long, default_value = "auto")]
+    pub dt: StepSize,
     #[command(flatten)]
     pub setup: SetupArgs,
     #[command(flatten)]
@@ -73,17 +74,17 @@ pub fn run_bifurcation(args: &BifurcationArgs) -> anyhow::Result<()> {
 }
 
 fn sweep(radii: &[f64], track: &TrackArgs, args: &SweepArgs, name: &str) -> anyhow::Result<()> {
+    let simulation = args.setup.simulation()?;
     let grid = track.case_grid(
         radii,
         parse_range(&args.speeds)?,
         parse_range(&args.y0)?,
         args.distance,
-        args.dt,
+        simulation.step_rule(args.dt),
     );
     let cases = grid.cases()?;
     std::fs::create_dir_all(&args.engine.output)
         .map_err(|e| InputError::io(&args.engine.output, e))?;
-    let simulation = args.setup.simulation()?;
     let backend = args.engine.backend(simulation)?;
     eprintln!("{name}: {} cases on {}", cases.len(), backend.name());
     let output = args.engine.output_file(&format!("{name}.csv"));

@@ -7,7 +7,7 @@ use crate::analysis::RunClass;
 use crate::ensemble::{parse_range, Case, Simulator};
 use crate::error::InputError;
 use crate::report::{svg, Panel, Series, Style};
-use crate::simulate::{ramp_critical_speed, RampCase, DEFAULT_DT_S};
+use crate::simulate::{ramp_critical_speed, RampCase, StepSize};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -25,9 +25,10 @@ pub struct DescentArgs {
     /// Initial lateral displacement of both wheelsets [m].
     #[arg(long, default_value_t = 0.0045)]
     pub y0: f64,
-    /// Integration step [s].
-    #[arg(long, default_value_t = DEFAULT_DT_S)]
-    pub dt: f64,
+    /// Integration step [s], or `auto`: chosen for the lowest speed of the run (ramp) or per
+    /// speed (continuation) so that the fastest creep-damped mode is resolved.
+    #[arg(long, default_value = "auto")]
+    pub dt: StepSize,
     #[command(flatten)]
     pub setup: SetupArgs,
 }
@@ -57,7 +58,7 @@ pub fn run_ramp(ramp: &RampArgs) -> anyhow::Result<()> {
         v_to_mps: args.to,
         rate_per_m: ramp.rate * 1e-3,
         y0_m: args.y0,
-        dt_s: args.dt,
+        dt_s: sim.step_rule(args.dt).dt_at(args.from.min(args.to)),
     };
     let points = sim.ramp(&case)?;
     let mut text = String::from("distance_m,v_mps,ptp_m\n");
@@ -122,7 +123,7 @@ pub fn run_continuation(cont: &ContinuationArgs) -> anyhow::Result<()> {
             y0_m: if state.is_none() { args.y0 } else { 0.0 },
             yaw0_rad: 0.0,
             distance_m: cont.distance,
-            dt_s: args.dt,
+            dt_s: sim.step_rule(args.dt).dt_at(v),
             initial_state: state.clone(),
         };
         let summary = sim.simulate(&case);

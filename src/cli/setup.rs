@@ -105,7 +105,7 @@ impl TrackArgs {
         speeds: Vec<f64>,
         y0s: Vec<f64>,
         distance_m: f64,
-        dt_s: f64,
+        dt: crate::simulate::StepRule,
     ) -> crate::ensemble::CaseGrid {
         crate::ensemble::CaseGrid {
             radii: radii.to_vec(),
@@ -115,7 +115,7 @@ impl TrackArgs {
             turn: self.turn(),
             cant: self.cant.unwrap_or_default(),
             distance_m,
-            dt_s,
+            dt,
         }
     }
 

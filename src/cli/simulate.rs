@@ -6,7 +6,7 @@ use crate::analysis::Classification;
 use crate::error::InputError;
 use crate::model::{rail_vertical, track_lateral, wheelset, N_DOF, WS_Y, WS_YAW};
 use crate::report::{svg, Panel, Series as PlotSeries, Style};
-use crate::simulate::{Precision, RunCase, Series, DEFAULT_DT_S};
+use crate::simulate::{Precision, RunCase, Series, StepSize};
 use clap::{Args, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
@@ -35,9 +35,10 @@ pub struct SimulateArgs {
     /// Distance to run [m].
     #[arg(long, default_value_t = 2000.0)]
     pub distance: f64,
-    /// Integration step [s].
-    #[arg(long, default_value_t = DEFAULT_DT_S)]
-    pub dt: f64,
+    /// Integration step [s], or `auto`: chosen per speed so that the fastest creep-damped
+    /// mode is resolved (see the README, "time step").
+    #[arg(long, default_value = "auto")]
+    pub dt: StepSize,
     /// f64 (reference) or f32 (the GPU's precision).
     #[arg(long, value_enum, default_value = "f64")]
     pub precision: PrecisionArg,
@@ -65,7 +66,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         y0_m: args.y0,
         yaw0_rad: args.yaw0,
         distance_m: args.distance,
-        dt_s: args.dt,
+        dt_s: sim.step_rule(args.dt).dt_at(args.v),
         precision: match args.precision {
             PrecisionArg::F64 => Precision::F64,
             PrecisionArg::F32 => Precision::F32,

@@ -9,7 +9,7 @@ use crate::analysis::RunClass;
 use crate::ensemble::{parse_range, run_batch, Summary};
 use crate::error::InputError;
 use crate::report::{svg, Panel, Series, Style};
-use crate::simulate::DEFAULT_DT_S;
+use crate::simulate::StepSize;
 use crate::track::parse_radius;
 use clap::Args;
 
@@ -27,9 +27,10 @@ pub struct ThresholdArgs {
     /// Distance of every run [m].
     #[arg(long, default_value_t = 2000.0)]
     pub distance: f64,
-    /// Integration step [s].
-    #[arg(long, default_value_t = DEFAULT_DT_S)]
-    pub dt: f64,
+    /// Integration step [s], or `auto`: chosen per speed so that the fastest creep-damped
+    /// mode is resolved (see the README, "time step").
+    #[arg(long, default_value = "auto")]
+    pub dt: StepSize,
     #[command(flatten)]
     pub setup: SetupArgs,
     #[command(flatten)]
@@ -53,17 +54,18 @@ pub fn run(args: &ThresholdArgs) -> anyhow::Result<()> {
     let speeds = parse_range(&args.speeds)?;
     let mut y0s = parse_range(&args.y0)?;
     y0s.sort_by(f64::total_cmp);
+    let simulation = args.setup.simulation()?;
     let grid = args.track.case_grid(
         &[radius],
         speeds.clone(),
         y0s.clone(),
         args.distance,
-        args.dt,
+        simulation.step_rule(args.dt),
     );
     let cases = grid.cases()?;
     std::fs::create_dir_all(&args.engine.output)
         .map_err(|e| InputError::io(&args.engine.output, e))?;
-    let backend = args.engine.backend(args.setup.simulation()?)?;
+    let backend = args.engine.backend(simulation)?;
     let output = args.engine.output_file("threshold_runs.csv");
     let results = run_batch(
         backend.as_ref(),

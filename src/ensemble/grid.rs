@@ -3,6 +3,7 @@
 
 use super::case::Case;
 use crate::error::InputError;
+use crate::simulate::StepRule;
 use crate::track::{CantRule, Turn};
 use std::fmt;
 use std::str::FromStr;
@@ -23,8 +24,8 @@ pub struct CaseGrid {
     pub cant: CantRule,
     /// Distance of every run [m].
     pub distance_m: f64,
-    /// Time step of every run [s].
-    pub dt_s: f64,
+    /// Time step of each run, by speed.
+    pub dt: StepRule,
 }
 
 impl CaseGrid {
@@ -67,7 +68,7 @@ impl CaseGrid {
             y0_m,
             yaw0_rad,
             distance_m: self.distance_m,
-            dt_s: self.dt_s,
+            dt_s: self.dt.dt_at(v_mps),
             initial_state: None,
         }
     }

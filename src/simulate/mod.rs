@@ -17,9 +17,11 @@ use crate::Real;
 
 mod batch;
 mod ramp;
+mod step;
 
 pub use batch::Prepared;
 pub use ramp::{ramp_critical_speed, RampCase, RampPoint, RAMP_WINDOW_M};
+pub use step::{StepRule, StepSize, AUTO_STEP_FACTOR, DT_RANGE_S, MAX_AUTO_DT_S};
 
 /// Float type a run integrates in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,10 +45,6 @@ pub struct RunCase {
     pub dt_s: f64,
     pub precision: Precision,
 }
-
-/// Default integration step [s]: resolves the wheel-rail contact vibration (rail mass on
-/// the Hertz spring, ~430 Hz) with ω·dt ≈ 0.7; halving it changes the metrics < 1 %.
-pub const DEFAULT_DT_S: f64 = 2.5e-4;
 
 /// Fraction of the run at its end that is classified (the settled tail).
 pub const TAIL_FRACTION: f64 = 0.4;
@@ -102,8 +100,7 @@ impl Simulation {
             InputError::parameter("contact tables", &pair.wheel_name, e.to_string())
         })?;
         let c = &vehicle.contact;
-        let wheel_load = (0.25 * vehicle.car_body.mass_kg + 0.5 * vehicle.wheelset.mass_kg)
-            * vehicle.environment.gravity_m_per_s2;
+        let wheel_load = static_wheel_load(&vehicle);
         let table = ModelTable::build(&tables, c.shear_modulus_pa, c.poisson_ratio, wheel_load)?;
         Ok(Simulation {
             table_f32: table.convert(),
@@ -229,13 +226,19 @@ impl Simulation {
     }
 }
 
+/// The static load on one wheel: a quarter of the body's and half the wheelset's weight [N].
+pub fn static_wheel_load(vehicle: &Vehicle) -> f64 {
+    (0.25 * vehicle.car_body.mass_kg + 0.5 * vehicle.wheelset.mass_kg)
+        * vehicle.environment.gravity_m_per_s2
+}
+
 fn check_case(case: &RunCase) -> Result<(), InputError> {
     let checks = [
         ("speed", case.speed_mps, 0.5, 150.0),
         ("y0", case.y0_m, -0.012, 0.012),
         ("yaw0", case.yaw0_rad, -0.02, 0.02),
         ("distance", case.distance_m, 1.0, 1e6),
-        ("dt", case.dt_s, 1e-6, 2e-3),
+        ("dt", case.dt_s, DT_RANGE_S.0, DT_RANGE_S.1),
     ];
     for (name, value, lo, hi) in checks {
         if !value.is_finite() || value < lo || value > hi {

@@ -74,6 +74,6 @@ pub fn small_grid() -> CaseGrid {
         turn: Turn::Left,
         cant: CantRule::default(),
         distance_m: 1000.0,
-        dt_s: 1e-4,
+        dt: railstab::simulate::StepRule::Fixed(1e-4),
     }
 }

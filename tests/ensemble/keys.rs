@@ -24,7 +24,7 @@ fn grid_order_is_radius_then_speed_then_y0() {
     empty.speeds.clear();
     assert!(empty.cases().unwrap_err().to_string().contains("speeds"));
     let mut bad = small_grid();
-    bad.dt_s = 0.0;
+    bad.dt = railstab::simulate::StepRule::Fixed(0.0);
     assert!(bad.cases().unwrap_err().to_string().contains("dt_s"));
 }
 

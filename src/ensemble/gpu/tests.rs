@@ -163,7 +163,7 @@ mod batch {
     use crate::analysis::RunClass;
     use crate::ensemble::{Backend, Case, Summary};
     use crate::model::{wheelset, N_DOF, WS_Y};
-    use crate::simulate::{Precision, DEFAULT_DT_S};
+    use crate::simulate::{Precision, StepSize};
     use crate::track::{CantRule, Turn};
 
     fn case(radius_m: f64, v_mps: f64, y0_m: f64, distance_m: f64) -> Case {
@@ -178,7 +178,7 @@ mod batch {
             y0_m,
             yaw0_rad: 0.0,
             distance_m,
-            dt_s: DEFAULT_DT_S,
+            dt_s: hsfv1().step_rule(StepSize::Auto).dt_at(v_mps),
             initial_state: None,
         }
     }
@@ -345,7 +345,9 @@ fn gpu_throughput_vs_cpu() {
             y0_m: 1e-3 + 1e-4 * (i % 50) as f64,
             yaw0_rad: 0.0,
             distance_m,
-            dt_s: crate::simulate::DEFAULT_DT_S,
+            dt_s: hsfv1()
+                .step_rule(crate::simulate::StepSize::Auto)
+                .dt_at(30.0 + (i % 30) as f64),
             initial_state: None,
         })
         .collect();
