@@ -14,7 +14,7 @@
 //! `K` = 6.5e4 m/s^2 (lateral mode; `m_rel` = 336 kg). Runs at fixed steps, compared with
 //! half the step, keep every metric within 1.3 % up to `lambda dt` = 2.3 (7 m/s at 2.5e-4 s,
 //! 10 m/s at 3.5e-4 s) and within 0.5 % at 3.3 (5 m/s at 2.5e-4 s), but lose the 1 mm
-//! p-t-p cycle at 3.3-4.6 (10 m/s at 5e-4 s, 5 m/s at 3.5e-4 s, 3 m/s at 2.5e-4 s): RK4's
+//! p-t-p cycle at 3.3-5.5 (10 m/s at 5e-4 s, 5 m/s at 3.5e-4 s, 3 m/s at 2.5e-4 s): RK4's
 //! real-axis stability limit is 2.79. [`AUTO_STEP_FACTOR`] = 2 keeps a margin of 1.6 on the
 //! first loss: 1.5e-4 s at 5 m/s, 3.1e-4 s at 10 m/s, the cap from 16.4 m/s. From 15 to
 //! 70 m/s and in R 300-1200 m curves 5e-4 s and 7e-4 s agree with 2.5e-4 s within 0.1 % on
