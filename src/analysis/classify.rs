@@ -2,6 +2,7 @@
 //! it. The definitions are in the module documentation of [`crate::analysis`].
 
 use super::peaks::{Peak, PeakTracker};
+use super::settle::SettleDetector;
 use crate::error::InputError;
 use crate::real::Real;
 use serde::{Deserialize, Serialize};
@@ -210,6 +211,10 @@ pub struct Classification {
     pub period_peaks: Option<u32>,
     /// Maxima found in the tail (all of them, not only those held).
     pub tail_maxima: u32,
+    /// Where the run was stopped because it had settled (see [`SettleDetector`]) [m];
+    /// `None` for a run that went its full distance (or was stopped as unbounded).
+    #[serde(default)]
+    pub settled_m: Option<f64>,
 }
 
 /// Classifies the run recorded in `record`; `speed_mps` turns the wavelength into a frequency.
@@ -230,6 +235,37 @@ pub fn classify<R: Real>(
         None => decide(record, &window, tolerances),
     };
     metrics(record, &window, class, period_peaks, unbounded, speed_mps)
+}
+
+/// Classifies a run that may have been stopped early because it settled: such a run is
+/// stationary, with y_max / y_min the largest / smallest y of its settled window, p-t-p 0
+/// (as every stationary run), no frequency, and `settled_m` where it stopped; any other run
+/// as [`classify`] does.
+pub fn classify_run<R: Real>(
+    record: &PeakTracker<R>,
+    settle: &SettleDetector<R>,
+    tolerances: &Tolerances,
+    speed_mps: f64,
+) -> Classification {
+    let classification = classify(record, tolerances, speed_mps);
+    match settle.settled_at_m {
+        Some(at) if classification.unbounded.is_none() => {
+            let (y_max, y_min) = (settle.last_max_m.as_f64(), settle.last_min_m.as_f64());
+            Classification {
+                class: RunClass::Stationary,
+                y_max_m: y_max,
+                y_min_m: y_min,
+                y_absmax_m: y_max.abs().max(y_min.abs()),
+                ptp_m: 0.0,
+                frequency_hz: None,
+                wavelength_m: None,
+                period_peaks: None,
+                settled_m: Some(at.as_f64()),
+                ..classification
+            }
+        }
+        _ => classification,
+    }
 }
 
 /// The held maxima, minima and max-to-following-min pairs, oldest first.
@@ -406,5 +442,6 @@ fn metrics<R: Real>(
         wavelength_m,
         period_peaks,
         tail_maxima: record.maxima.count,
+        settled_m: None,
     }
 }

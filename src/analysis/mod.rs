@@ -36,14 +36,27 @@
 //!   climb, yaw limit, or a non-finite value), with the reason and distance;
 //! * **undetermined**: too few samples or peaks in the tail to decide (a tail shorter than
 //!   four cycles): lengthen the run.
+//!
+//! # Early stop
+//! A run that has come to rest ([`SettleDetector`]: a 100 m window that moved less than
+//! 1 µm after one that moved more) is stopped there and reported **stationary**
+//! ([`classify_run`]) with the distance it ran (`settled_m`); y_max / y_min are then the
+//! extremes of that last window. Cycles, growing runs and drifts never settle.
 
 pub mod classify;
 pub mod critical;
 pub mod linear;
 pub mod peaks;
+pub mod settle;
 
-pub use classify::{classify, Classification, RunClass, Tolerances, Unbounded, UnboundedReason};
+pub use classify::{
+    classify, classify_run, Classification, RunClass, Tolerances, Unbounded, UnboundedReason,
+};
 pub use peaks::{parabola_vertex, Peak, PeakRing, PeakTracker, DEFAULT_MIN_SWING_M, PEAK_CAPACITY};
+pub use settle::{
+    SettleCriterion, SettleDetector, SETTLE_FLOOR_M, SETTLE_MAX_RATIO, SETTLE_TOLERANCE_M,
+    SETTLE_WINDOW_M,
+};
 
 #[cfg(test)]
 mod tests;

@@ -1,0 +1,161 @@
+//! [`SettleDetector`]: decides online, from the samples the [`PeakTracker`](super::PeakTracker) gets (the
+//! leading wheelset's lateral displacement every 0.05 m), that a run has come to rest on its
+//! stationary solution, so that the integrator may stop it early. Fixed-size and
+//! allocation-free like the peak record: the GPU kernel (`shaders/peaks.wgsl`) runs the same
+//! arithmetic on the same samples.
+//!
+//! # The criterion
+//! The samples are cut into consecutive windows of [`SETTLE_WINDOW_M`] = 100 m (a fixed
+//! number of samples, several hunting wavelengths of 5-20 m), and each complete window's
+//! range r = max y - min y is kept. After at least two complete windows, the run is
+//! **settled** at the end of window k when
+//!
+//! 1. r_k < `tolerance_m` (default [`SETTLE_TOLERANCE_M`] = 1 µm, a tenth of the
+//!    classifier's stationary tolerance `Tolerances::default().stationary_ptp_m`), and
+//! 2. r_k <= `max_ratio` · r_(k-1) (default [`SETTLE_MAX_RATIO`] = 0.9: the motion is still
+//!    dying away, not merely small), or r_k <= `floor_m` (default [`SETTLE_FLOOR_M`] = 10 nm:
+//!    at rest to within the f32 round-off of a state of a few mm, where the ratio of two
+//!    ranges of rounding noise means nothing).
+//!
+//! With the ranges shrinking by at least `max_ratio` per window, what motion is left after
+//! window k is bounded by r_k · q / (1 - q) <= 9 µm for q = 0.9, below the stationary
+//! tolerance (10 µm): a run stopped here would have been classified stationary had it run on.
+//!
+//! # What it cannot stop
+//! * a **constant-amplitude cycle** (any limit cycle, the 0.03 mm micro cycles included):
+//!   its window ranges are its p-t-p (>= 1 µm fails 1.), and a smaller one has equal ranges
+//!   in every window (fails 2. unless it is below 10 nm);
+//! * a **growing** run: its ranges grow, so r_k > r_(k-1) fails 2.;
+//! * a **slow drift** still moving, y = a + b s: every window has the same range |b| · 100 m,
+//!   so it fails 2. unless |b| < 1e-10 (1 µm per 10 km);
+//! * an **irregular** run: it moves by more than 1 µm.
+//!
+//! It can only stop a run whose last window moved less than 1 µm after a window that moved
+//! more: a run at rest, to within less than a tenth of what the classifier calls stationary.
+
+use crate::real::Real;
+
+/// Window length [m]: several hunting wavelengths (5-20 m).
+pub const SETTLE_WINDOW_M: f64 = 100.0;
+
+/// Largest range of y in the last window of a settled run [m]: a tenth of the classifier's
+/// stationary tolerance (`Tolerances::default().stationary_ptp_m` = 1e-5 m).
+pub const SETTLE_TOLERANCE_M: f64 = 1e-6;
+
+/// Largest ratio of the last window's range to the previous window's.
+pub const SETTLE_MAX_RATIO: f64 = 0.9;
+
+/// A last-window range at or below this needs no shrinking [m] (f32 round-off scale).
+pub const SETTLE_FLOOR_M: f64 = 1e-8;
+
+/// The thresholds of the settle criterion (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SettleCriterion {
+    /// Samples per window; 0 never settles (early stop off).
+    pub window_samples: u32,
+    pub tolerance_m: f64,
+    pub max_ratio: f64,
+    pub floor_m: f64,
+}
+
+impl SettleCriterion {
+    /// The default thresholds for samples `spacing_m` apart (windows of
+    /// [`SETTLE_WINDOW_M`]).
+    pub fn for_spacing(spacing_m: f64) -> SettleCriterion {
+        let samples = (SETTLE_WINDOW_M / spacing_m).round();
+        SettleCriterion {
+            window_samples: samples.clamp(1.0, u32::MAX as f64) as u32,
+            tolerance_m: SETTLE_TOLERANCE_M,
+            max_ratio: SETTLE_MAX_RATIO,
+            floor_m: SETTLE_FLOOR_M,
+        }
+    }
+
+    /// A criterion that never settles (runs go their full distance).
+    pub fn never() -> SettleCriterion {
+        SettleCriterion {
+            window_samples: 0,
+            ..SettleCriterion::for_spacing(1.0)
+        }
+    }
+}
+
+/// The online settle test of one run (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SettleDetector<R: Real = f64> {
+    /// Samples per window; 0 never settles.
+    pub window_samples: u32,
+    pub tolerance_m: R,
+    pub max_ratio: R,
+    pub floor_m: R,
+    /// Samples in the current window so far.
+    pub in_window: u32,
+    /// Range of the current window so far.
+    pub window_min_m: R,
+    pub window_max_m: R,
+    /// Complete windows.
+    pub windows: u32,
+    /// Range of the last complete window but one.
+    pub previous_range_m: R,
+    /// Smallest and largest y of the last complete window.
+    pub last_min_m: R,
+    pub last_max_m: R,
+    /// Distance of the sample that completed the settled window.
+    pub settled_at_m: Option<R>,
+}
+
+impl<R: Real> SettleDetector<R> {
+    pub fn new(criterion: &SettleCriterion) -> Self {
+        SettleDetector {
+            window_samples: criterion.window_samples,
+            tolerance_m: R::of(criterion.tolerance_m),
+            max_ratio: R::of(criterion.max_ratio),
+            floor_m: R::of(criterion.floor_m),
+            in_window: 0,
+            window_min_m: R::infinity(),
+            window_max_m: R::neg_infinity(),
+            windows: 0,
+            previous_range_m: R::zero(),
+            last_min_m: R::zero(),
+            last_max_m: R::zero(),
+            settled_at_m: None,
+        }
+    }
+
+    /// True once the run has settled.
+    pub fn is_settled(&self) -> bool {
+        self.settled_at_m.is_some()
+    }
+
+    /// Adds one sample (distances increasing); returns true when this sample settles the run.
+    /// Non-finite samples and samples after settling are ignored.
+    pub fn push(&mut self, distance_m: R, y_m: R) -> bool {
+        if self.window_samples == 0 || self.is_settled() || !y_m.is_finite() {
+            return false;
+        }
+        self.window_min_m = self.window_min_m.min(y_m);
+        self.window_max_m = self.window_max_m.max(y_m);
+        self.in_window += 1;
+        if self.in_window < self.window_samples {
+            return false;
+        }
+        let range = self.window_max_m - self.window_min_m;
+        let shrinking = range <= self.max_ratio * self.previous_range_m || range <= self.floor_m;
+        let settled = self.windows >= 1 && range < self.tolerance_m && shrinking;
+        self.previous_range_m = range;
+        self.last_min_m = self.window_min_m;
+        self.last_max_m = self.window_max_m;
+        self.windows += 1;
+        self.in_window = 0;
+        self.window_min_m = R::infinity();
+        self.window_max_m = R::neg_infinity();
+        if settled {
+            self.settled_at_m = Some(distance_m);
+        }
+        settled
+    }
+}
+
+#[cfg(test)]
+#[path = "settle_tests.rs"]
+mod tests;

@@ -1,0 +1,134 @@
+//! The settle detector on synthetic signals with known answers: decaying motion settles,
+//! cycles (micro cycles included), growth and drifts never do.
+
+use super::*;
+use crate::analysis::{classify_run, PeakTracker, RunClass, Tolerances};
+use std::f64::consts::PI;
+
+/// The sample spacing of a run [m].
+const DS_M: f64 = 0.05;
+const LENGTH_M: f64 = 2000.0;
+const WAVELENGTH_M: f64 = 15.0;
+
+fn wave(s: f64) -> f64 {
+    (2.0 * PI * s / WAVELENGTH_M).sin()
+}
+
+/// Feeds `y(s)` every `DS_M` over `[0, LENGTH_M]` (as the integrator does) until it settles.
+fn detector_of<R: Real>(y: impl Fn(f64) -> f64) -> SettleDetector<R> {
+    let mut detector = SettleDetector::<R>::new(&SettleCriterion::for_spacing(DS_M));
+    let samples = (LENGTH_M / DS_M).round() as u32;
+    for i in 0..=samples {
+        let s = i as f64 * DS_M;
+        if detector.push(R::of(s), R::of(y(s))) {
+            break;
+        }
+    }
+    detector
+}
+
+fn settled_at(y: impl Fn(f64) -> f64 + Copy) -> Option<f64> {
+    let at64 = detector_of::<f64>(y).settled_at_m;
+    let at32 = detector_of::<f32>(y).settled_at_m.map(|d| d as f64);
+    assert_eq!(at64.is_some(), at32.is_some(), "f64 {at64:?}, f32 {at32:?}");
+    at64
+}
+
+#[test]
+fn default_window_is_100_m_and_tolerance_a_tenth_of_stationary() {
+    let c = SettleCriterion::for_spacing(DS_M);
+    assert_eq!(c.window_samples, 2000);
+    assert!(c.tolerance_m <= 0.1 * Tolerances::default().stationary_ptp_m);
+}
+
+#[test]
+fn decaying_offset_oscillation_settles_after_it_has_died_away() {
+    // 4.5 mm decaying with a length constant of 30 m around a curve's offset of -3 mm: the
+    // window [300, 400] m moves 2 * 4.5 mm * exp(-10) = 0.4 µm, the one before 11 µm.
+    let offset = -3e-3;
+    let y = |s: f64| offset + 4.5e-3 * (-s / 30.0).exp() * wave(s);
+    let at = settled_at(y).expect("settles");
+    assert!((399.0..=400.0).contains(&at), "{at}");
+    let d = detector_of::<f64>(y);
+    assert!(d.last_min_m <= offset + 1e-6 && d.last_max_m >= offset - 1e-6);
+    assert!(d.last_max_m - d.last_min_m < SETTLE_TOLERANCE_M);
+}
+
+#[test]
+fn signal_at_rest_settles_after_exactly_two_windows() {
+    let at = settled_at(|_| 2e-3).expect("settles");
+    assert!((at - 199.95).abs() < 1e-3, "{at}");
+}
+
+#[test]
+fn decay_with_a_slow_non_oscillating_creep_settles() {
+    // A drift that relaxes with a length constant of 150 m: ranges shrink by e^(-2/3) per
+    // window; it settles once a window moves less than 1 µm.
+    let y = |s: f64| 1e-3 + 2e-4 * (-s / 150.0).exp();
+    let at = settled_at(y).expect("settles");
+    let remaining = 2e-4 * (-at / 150.0_f64).exp();
+    assert!(
+        remaining < 1e-5,
+        "settled at {at} m with {remaining} m still to go"
+    );
+}
+
+#[test]
+fn constant_amplitude_cycle_never_settles() {
+    assert_eq!(settled_at(|s| 3e-3 * wave(s)), None);
+}
+
+#[test]
+fn micro_cycle_of_three_hundredths_of_a_millimetre_never_settles() {
+    assert_eq!(settled_at(|s| -4e-3 + 1.5e-5 * wave(s)), None);
+}
+
+#[test]
+fn cycle_below_the_tolerance_but_not_shrinking_never_settles() {
+    assert_eq!(settled_at(|s| 2e-3 + 2e-7 * wave(s)), None);
+}
+
+#[test]
+fn growing_oscillation_from_below_the_tolerance_never_settles() {
+    // Starts at 10 nm: its first windows move less than 1 µm, but each more than the last.
+    assert_eq!(settled_at(|s| 1e-8 * (s / 200.0).exp() * wave(s)), None);
+}
+
+#[test]
+fn slow_drift_still_moving_never_settles() {
+    // 0.5 µm per 100 m window, every window the same: below the tolerance, not shrinking.
+    assert_eq!(settled_at(|s| 1e-3 + 5e-9 * s), None);
+}
+
+#[test]
+fn a_criterion_that_never_settles_does_not() {
+    let mut d = SettleDetector::<f64>::new(&SettleCriterion::never());
+    for i in 0..100_000 {
+        assert!(!d.push(i as f64 * DS_M, 1e-3));
+    }
+    assert!(!d.is_settled());
+}
+
+#[test]
+fn settled_run_is_classified_stationary_with_its_window_extremes() {
+    let y = |s: f64| -3e-3 + 4.5e-3 * (-s / 30.0).exp() * wave(s);
+    let mut tracker = PeakTracker::new(0.6 * LENGTH_M);
+    let mut settle = SettleDetector::new(&SettleCriterion::for_spacing(DS_M));
+    for i in 0.. {
+        let s = i as f64 * DS_M;
+        tracker.push(s, y(s));
+        if settle.push(s, y(s)) {
+            break;
+        }
+    }
+    let c = classify_run(&tracker, &settle, &Tolerances::default(), 20.0);
+    assert_eq!(c.class, RunClass::Stationary);
+    assert_eq!(c.settled_m, settle.settled_at_m);
+    assert_eq!(
+        (c.y_max_m, c.y_min_m),
+        (settle.last_max_m, settle.last_min_m)
+    );
+    assert!((c.y_max_m + 3e-3).abs() < 1e-6 && (c.y_min_m + 3e-3).abs() < 1e-6);
+    assert_eq!(c.ptp_m, 0.0);
+    assert_eq!(c.frequency_hz, None);
+}
