@@ -55,6 +55,7 @@ fn stationary(y: f64) -> Classification {
         wavelength_m: None,
         period_peaks: None,
         tail_maxima: 0,
+        settled_m: None,
     }
 }
 

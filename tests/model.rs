@@ -28,6 +28,7 @@ fn case(track: Track, v: f64, y0: f64, distance: f64) -> RunCase {
         distance_m: distance,
         dt_s: DEFAULT_DT_S,
         precision: Precision::F64,
+        early_stop: false,
     }
 }
 
@@ -52,6 +53,42 @@ fn straight_track_at_20_mps_decays() {
         "{:?}",
         result.classification
     );
+}
+
+/// Early stop: the decaying 20 m/s run settles long before its 2000 m and reports the
+/// stationary solution the full run ends on.
+#[test]
+fn settled_run_stops_early_with_the_metrics_of_the_full_run() {
+    let sim = hsfv1();
+    let full_case = case(Track::straight(), 20.0, 0.0045, 2000.0);
+    let early_case = RunCase {
+        early_stop: true,
+        ..full_case.clone()
+    };
+    let (early, full) = (
+        sim.run(&early_case, None).unwrap(),
+        sim.run(&full_case, None).unwrap(),
+    );
+    let (e, f) = (&early.classification, &full.classification);
+    eprintln!("early: {e:?}\nfull: {f:?}");
+    assert_eq!(e.class, RunClass::Stationary);
+    assert_eq!(f.class, RunClass::Stationary);
+    assert_eq!(f.settled_m, None);
+    let at = e.settled_m.expect("the early-stop run settles");
+    assert!((200.0..1000.0).contains(&at), "settled at {at} m");
+    for (what, a, b) in [
+        ("y_max", e.y_max_m, f.y_max_m),
+        ("y_min", e.y_min_m, f.y_min_m),
+        ("y_absmax", e.y_absmax_m, f.y_absmax_m),
+        ("ptp", e.ptp_m, f.ptp_m),
+    ] {
+        assert!((a - b).abs() < 1e-6, "{what}: early {a}, full {b}");
+    }
+    let (ye, yf) = (
+        early.final_state[wheelset(0) + WS_Y],
+        full.final_state[wheelset(0) + WS_Y],
+    );
+    assert!((ye - yf).abs() < 1e-6, "final y_lw: early {ye}, full {yf}");
 }
 
 #[test]

@@ -52,6 +52,11 @@ pub struct SimulateArgs {
     /// Print the summary as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Run the full distance even once the run has settled on the stationary solution (by
+    /// default a run whose last 100 m moved less than 1 µm, and less than the 100 m before,
+    /// stops there as stationary; the series then ends there too).
+    #[arg(long)]
+    pub no_early_stop: bool,
 }
 
 /// Spacing of the written series [m].
@@ -70,6 +75,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             PrecisionArg::F64 => Precision::F64,
             PrecisionArg::F32 => Precision::F32,
         },
+        early_stop: !args.no_early_stop,
     };
     let wants_series = args.output.is_some() || args.plot.is_some();
     let result = sim.run(&case, wants_series.then_some(SERIES_SPACING_M))?;
@@ -114,6 +120,9 @@ pub fn summary_line(c: &Classification, v: f64) -> String {
     if let Some(u) = &c.unbounded {
         line += &format!("  ({} at {:.1} m)", u.reason.as_str(), u.distance_m);
     }
+    if let Some(at) = c.settled_m {
+        line += &format!("  (settled, stopped at {at:.1} m)");
+    }
     line
 }
 
@@ -129,6 +138,7 @@ pub fn summary_json(c: &Classification, stationary_y: f64) -> String {
         "wavelength_m": c.wavelength_m,
         "unbounded_reason": c.unbounded.map(|u| u.reason.as_str()),
         "unbounded_at_m": c.unbounded.map(|u| u.distance_m),
+        "settled_m": c.settled_m,
         "stationary_y_m": stationary_y,
     })
     .to_string()

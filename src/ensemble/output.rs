@@ -14,7 +14,7 @@ use crate::error::InputError;
 use std::path::Path;
 
 /// Every column, in order: `case`, the key columns, then the results.
-pub const COLUMNS: [&str; 21] = [
+pub const COLUMNS: [&str; 22] = [
     "case",
     KEY_COLUMNS[0],
     KEY_COLUMNS[1],
@@ -35,6 +35,7 @@ pub const COLUMNS: [&str; 21] = [
     "frequency_hz",
     "wavelength_m",
     "period_peaks",
+    "settled_m",
     "failure",
 ];
 
@@ -73,6 +74,7 @@ fn result_fields(s: &Summary) -> Vec<String> {
         opt(s.frequency_hz),
         opt(s.wavelength_m),
         s.period_peaks.map(|p| p.to_string()).unwrap_or_default(),
+        opt(s.settled_m),
         s.failure.as_deref().map(one_line).unwrap_or_default(),
     ]
 }
@@ -313,7 +315,8 @@ impl RowText {
         Ok(Summary {
             status,
             unbounded,
-            failure: Some(r[11].clone()).filter(|f| !f.is_empty()),
+            settled_m: number(11)?,
+            failure: Some(r[12].clone()).filter(|f| !f.is_empty()),
             cant_m: number(0)?,
             y_max_m: number(4)?,
             y_min_m: number(5)?,

@@ -38,6 +38,10 @@ pub struct Summary {
     pub status: Status,
     /// Reason and distance when the run was stopped (status `unbounded`).
     pub unbounded: Option<Unbounded>,
+    /// Distance run when the run was stopped early because it had settled on the stationary
+    /// solution (status `stationary`) [m]; `None` for a run of the full distance.
+    #[serde(default)]
+    pub settled_m: Option<f64>,
     /// Why the case failed (status `failed`), one line.
     pub failure: Option<String>,
     /// The cant H the simulator resolved from the case's rule [m].
@@ -67,6 +71,7 @@ impl Summary {
         Summary {
             status: Status::Run(c.class),
             unbounded: c.unbounded,
+            settled_m: c.settled_m.and_then(finite),
             failure: None,
             cant_m: cant_m.filter(|x| x.is_finite()),
             y_max_m: finite(c.y_max_m),
@@ -90,6 +95,7 @@ impl Summary {
         Summary {
             status: Status::Failed,
             unbounded: None,
+            settled_m: None,
             failure: Some(line.trim().to_string()),
             cant_m: None,
             y_max_m: None,

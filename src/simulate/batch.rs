@@ -38,7 +38,8 @@ pub struct Prepared {
 
 impl Simulation {
     /// Sets a batch case up (track, stationary solution, initial state: the case's own
-    /// `initial_state` or the disturbed stationary state), to be integrated in `precision`.
+    /// `initial_state` or the disturbed stationary state), to be integrated in `precision`,
+    /// with early stop (batch analyses need the class and metrics, not the full series).
     pub fn prepare(
         &self,
         case: &crate::ensemble::Case,
@@ -57,6 +58,7 @@ impl Simulation {
             distance_m: case.distance_m,
             dt_s: case.dt_s,
             precision,
+            early_stop: true,
         };
         let track = self.track_case(&run_case.track, case.v_mps)?;
         let stationary = stationary_state(&self.model(&track))?;

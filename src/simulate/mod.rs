@@ -1,9 +1,12 @@
 //! One simulation run: the model of a case built from the shared contact tables, the initial
 //! state (stationary solution plus the imposed disturbance), fixed-step RK4 with early stops
-//! when the motion becomes unbounded, the online peak record and its classification, and an
-//! optional decimated time series.
+//! when the motion becomes unbounded or has settled on the stationary solution, the online
+//! peak record and its classification, and an optional decimated time series.
 
-use crate::analysis::{classify, Classification, PeakTracker, Tolerances, UnboundedReason};
+use crate::analysis::{
+    classify_run, Classification, PeakTracker, SettleCriterion, SettleDetector, Tolerances,
+    UnboundedReason,
+};
 use crate::error::InputError;
 use crate::geometry::{ContactPair, ContactTables, TableGrid};
 use crate::integrate::Rk4;
@@ -42,6 +45,9 @@ pub struct RunCase {
     pub distance_m: f64,
     pub dt_s: f64,
     pub precision: Precision,
+    /// Stop the run once it has settled on the stationary solution (see
+    /// [`SettleDetector`]); false runs the full distance (for the complete series).
+    pub early_stop: bool,
 }
 
 /// Default integration step [s]: resolves the wheel-rail contact vibration (rail mass on
@@ -256,7 +262,8 @@ const CLIMB_DISTANCE_M: f64 = 2.0;
 /// loop): `steps` RK4 steps of `dt` cover the distance; every `sample_every` steps
 /// (≈ [`SAMPLE_SPACING_M`]) the leading wheelset's y goes into the peak record, whose tail
 /// starts at `tail_start_m`, and the stop criteria are checked against `y_limit` (|y_rel|,
-/// 0.1 mm inside the tables) and `yaw_limit` (1.5 × the tables' largest yaw).
+/// 0.1 mm inside the tables) and `yaw_limit` (1.5 × the tables' largest yaw), and the
+/// samples go into the settle test `settle` too (windows of 100 m; never with early stop off).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepPlan {
     pub steps: u64,
@@ -264,23 +271,31 @@ pub struct StepPlan {
     pub tail_start_m: f64,
     pub y_limit: f64,
     pub yaw_limit: f64,
+    pub settle: SettleCriterion,
 }
 
 impl StepPlan {
     pub fn of<R: Real>(case: &RunCase, table: &ModelTable<R>) -> StepPlan {
         let step_m = case.speed_mps * case.dt_s;
+        let sample_every = ((SAMPLE_SPACING_M / step_m).round() as u64).max(1);
         StepPlan {
             steps: (case.distance_m / step_m).ceil() as u64,
-            sample_every: ((SAMPLE_SPACING_M / step_m).round() as u64).max(1),
+            sample_every,
             tail_start_m: case.distance_m * (1.0 - TAIL_FRACTION),
             y_limit: table.y_max().as_f64() - 1e-4,
             yaw_limit: 1.5 * table.yaw_max().as_f64(),
+            settle: if case.early_stop {
+                SettleCriterion::for_spacing(sample_every as f64 * step_m)
+            } else {
+                SettleCriterion::never()
+            },
         }
     }
 }
 
 /// Integrates one case in float type `R`, feeding the leading wheelset's lateral
-/// displacement into the peak record and stopping when the motion is unbounded.
+/// displacement into the peak record and the settle test, and stopping when the motion is
+/// unbounded or (with early stop) has settled.
 fn integrate<R: Real>(
     model: &Model<R>,
     case: &RunCase,
@@ -288,26 +303,25 @@ fn integrate<R: Real>(
     series_spacing_m: Option<f64>,
 ) -> RunResult {
     let v = case.speed_mps;
-    let StepPlan {
-        steps,
-        sample_every,
-        tail_start_m,
-        y_limit,
-        yaw_limit,
-    } = StepPlan::of(case, &model.table);
+    let plan = StepPlan::of(case, &model.table);
     let series_every = series_spacing_m.map(|d| ((d / (v * case.dt_s)).round() as u64).max(1));
-    let mut tracker = PeakTracker::<R>::new(R::of(tail_start_m));
+    let mut tracker = PeakTracker::<R>::new(R::of(plan.tail_start_m));
+    let mut settle = SettleDetector::<R>::new(&plan.settle);
+    let mut stops = StopCriteria::of(&plan);
     let mut rk4 = Rk4::<R>::new(N_STATE);
     let mut series = series_spacing_m.map(|_| Series::default());
-    let mut climbing_since: Option<f64> = None;
     let dt = R::of(case.dt_s);
-    for step in 0..=steps {
+    for step in 0..=plan.steps {
         let s = step as f64 * case.dt_s * v;
-        if step % sample_every == 0 {
-            tracker.push(R::of(s), x[wheelset(0) + WS_Y]);
+        if step % plan.sample_every == 0 {
+            let y = x[wheelset(0) + WS_Y];
+            tracker.push(R::of(s), y);
             // The stop criteria, every sample (0.05 m): they cost a contact evaluation.
-            if let Some(reason) = unbounded(model, &x, y_limit, yaw_limit, s, &mut climbing_since) {
+            if let Some(reason) = stops.check(model, &x, s) {
                 tracker.mark_unbounded(reason, s);
+                break;
+            }
+            if settle.push(R::of(s), y) {
                 break;
             }
         }
@@ -316,58 +330,73 @@ fn integrate<R: Real>(
                 record(model, &x, s, out);
             }
         }
-        if step < steps {
+        if step < plan.steps {
             rk4.step(model, R::of(step as f64 * case.dt_s), dt, &mut x);
         }
     }
     RunResult {
-        classification: classify(&tracker, &Tolerances::default(), v),
+        classification: classify_run(&tracker, &settle, &Tolerances::default(), v),
         final_state: x.iter().map(|v| v.as_f64()).collect(),
         stationary_state: Vec::new(),
         series,
     }
 }
 
-/// The stop criteria: non-finite state, y_rel or yaw beyond the tables, Nadal's flange-climb
-/// limit exceeded on a flanging wheel (contact angle > 0.8 rad) for 2 m.
-fn unbounded<R: Real>(
-    model: &Model<R>,
-    x: &[R],
-    y_limit: f64,
-    yaw_limit: f64,
-    s: f64,
-    climbing_since: &mut Option<f64>,
-) -> Option<UnboundedReason> {
-    if x.iter().any(|v| !v.is_finite()) {
-        return Some(UnboundedReason::NonFinite);
-    }
-    let report = model.contact_report(x);
-    for i in 0..2 {
-        if report.y_rel[i].as_f64().abs() > y_limit {
-            return Some(UnboundedReason::TableRangeExceeded);
+/// The stop criteria of one run (used by [`integrate`] and the ramp, checked every
+/// sample): non-finite state, y_rel or yaw beyond the tables, Nadal's flange-climb limit
+/// exceeded on a flanging wheel (contact angle > 0.8 rad) for 2 m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct StopCriteria {
+    /// Largest |y_rel| of either wheelset [m].
+    pub y_limit: f64,
+    /// Largest |yaw| of either wheelset [rad].
+    pub yaw_limit: f64,
+    /// Where the current stretch of Nadal's limit being exceeded began [m].
+    climbing_since: Option<f64>,
+}
+
+impl StopCriteria {
+    pub fn of(plan: &StepPlan) -> StopCriteria {
+        StopCriteria {
+            y_limit: plan.y_limit,
+            yaw_limit: plan.yaw_limit,
+            climbing_since: None,
         }
-        if x[wheelset(i) + WS_YAW].as_f64().abs() > yaw_limit {
-            return Some(UnboundedReason::YawLimit);
-        }
     }
-    let mu = model.params.friction.as_f64();
-    let climbing = report.wheels.iter().flatten().enumerate().any(|(k, w)| {
-        let sigma = if k % 2 == 0 { 1.0 } else { -1.0 };
-        let (angle, q) = (w.contact_angle.as_f64(), w.force[2].as_f64());
-        // Nadal: the rail's lateral force on the flanging wheel, towards the track centre.
-        let y_out = -sigma * w.force[1].as_f64();
-        let tan = angle.tan();
-        angle > 0.8 && q > 0.0 && y_out / q > (tan - mu) / (1.0 + mu * tan)
-    });
-    match (climbing, *climbing_since) {
-        (true, None) => *climbing_since = Some(s),
-        (true, Some(start)) if s - start > CLIMB_DISTANCE_M => {
-            return Some(UnboundedReason::FlangeClimb)
+
+    /// Why the run must stop at distance `s` in state `x`, if it must.
+    pub fn check<R: Real>(&mut self, model: &Model<R>, x: &[R], s: f64) -> Option<UnboundedReason> {
+        if x.iter().any(|v| !v.is_finite()) {
+            return Some(UnboundedReason::NonFinite);
         }
-        (false, _) => *climbing_since = None,
-        _ => {}
+        let report = model.contact_report(x);
+        for i in 0..2 {
+            if report.y_rel[i].as_f64().abs() > self.y_limit {
+                return Some(UnboundedReason::TableRangeExceeded);
+            }
+            if x[wheelset(i) + WS_YAW].as_f64().abs() > self.yaw_limit {
+                return Some(UnboundedReason::YawLimit);
+            }
+        }
+        let mu = model.params.friction.as_f64();
+        let climbing = report.wheels.iter().flatten().enumerate().any(|(k, w)| {
+            let sigma = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let (angle, q) = (w.contact_angle.as_f64(), w.force[2].as_f64());
+            // Nadal: the rail's lateral force on the flanging wheel, towards the track centre.
+            let y_out = -sigma * w.force[1].as_f64();
+            let tan = angle.tan();
+            angle > 0.8 && q > 0.0 && y_out / q > (tan - mu) / (1.0 + mu * tan)
+        });
+        match (climbing, self.climbing_since) {
+            (true, None) => self.climbing_since = Some(s),
+            (true, Some(start)) if s - start > CLIMB_DISTANCE_M => {
+                return Some(UnboundedReason::FlangeClimb)
+            }
+            (false, _) => self.climbing_since = None,
+            _ => {}
+        }
+        None
     }
-    None
 }
 
 fn record<R: Real>(model: &Model<R>, x: &[R], s: f64, out: &mut Series) {

@@ -26,14 +26,17 @@ pub struct RampPoint {
     pub distance_m: f64,
     /// Speed at the end of the window [m/s].
     pub v_mps: f64,
-    /// Largest minus smallest y_lw in the window [m].
+    /// Largest minus smallest y_lw in the window [m] (infinite where the run stopped).
     pub ptp_m: f64,
+    /// Why the run stopped here (the last point only).
+    pub stop: Option<UnboundedReason>,
 }
 
 impl Simulation {
     /// Runs a ramp: the speed falls by `rate_per_m` every metre (parameters refreshed each
     /// 0.05 m), the local p-t-p of y_lw is recorded per 20 m window; the run ends at `v_to`
-    /// or when the motion becomes unbounded (then the last point says where).
+    /// or when the motion becomes unbounded by the criteria of a constant-speed run (checked
+    /// every 0.05 m; then the last point says where and why).
     pub fn ramp(&self, case: &RampCase) -> Result<Vec<RampPoint>, RunError> {
         let run_case = RunCase {
             track: case.track,
@@ -43,6 +46,7 @@ impl Simulation {
             distance_m: 1.0,
             dt_s: case.dt_s,
             precision: Precision::F64,
+            early_stop: false,
         };
         check_case(&run_case)?;
         if !(case.rate_per_m > 0.0
@@ -63,6 +67,7 @@ impl Simulation {
         let mut track = self.track_case(&case.track, case.v_from_mps)?;
         let mut model = self.model(&track);
         let mut x = self.disturbed(&stationary_state(&model)?, &run_case);
+        let mut stops = StopCriteria::of(&StepPlan::of(&run_case, &model.table));
         let mut rk4 = Rk4::<f64>::new(N_STATE);
         let (mut s, mut v) = (0.0, case.v_from_mps);
         let mut points = Vec::new();
@@ -73,19 +78,6 @@ impl Simulation {
             s += v * case.dt_s;
             since_refresh += v * case.dt_s;
             let y = x[wheelset(0) + WS_Y];
-            let beyond_tables = |x: &[f64]| {
-                (0..2).any(|i| {
-                    (x[wheelset(i) + WS_Y] - x[track_lateral(i)]).abs() > model.table.y_max() - 1e-4
-                })
-            };
-            if !y.is_finite() || beyond_tables(&x) {
-                points.push(RampPoint {
-                    distance_m: s,
-                    v_mps: v,
-                    ptp_m: f64::INFINITY,
-                });
-                break;
-            }
             lo = lo.min(y);
             hi = hi.max(y);
             if s - window_start >= RAMP_WINDOW_M {
@@ -93,10 +85,20 @@ impl Simulation {
                     distance_m: s,
                     v_mps: v,
                     ptp_m: hi - lo,
+                    stop: None,
                 });
                 (lo, hi, window_start) = (f64::INFINITY, f64::NEG_INFINITY, s);
             }
             if since_refresh >= SAMPLE_SPACING_M {
+                if let Some(reason) = stops.check(&model, &x, s) {
+                    points.push(RampPoint {
+                        distance_m: s,
+                        v_mps: v,
+                        ptp_m: f64::INFINITY,
+                        stop: Some(reason),
+                    });
+                    break;
+                }
                 v = case.v_from_mps - case.rate_per_m * s;
                 track = self.track_case(&case.track, v.max(case.v_to_mps))?;
                 model.params = self.params(&track);

@@ -26,7 +26,8 @@ impl railstab::ensemble::Simulator for FakeSimulator {
     }
 }
 
-/// Stationary below 40 m/s (offset in curves), a limit cycle above, unbounded above 60 m/s.
+/// Stationary below 40 m/s (offset in curves, settled after 200 m + 10 s per m/s), a limit
+/// cycle above, unbounded above 60 m/s.
 fn classification(case: &Case) -> Classification {
     let offset = if case.is_straight() {
         0.0
@@ -61,6 +62,8 @@ fn classification(case: &Case) -> Classification {
         wavelength_m: oscillates.then_some(wavelength),
         period_peaks: oscillates.then_some(1),
         tail_maxima: if oscillates { 20 } else { 0 },
+        // Stationary runs stop early, as the model's do once settled.
+        settled_m: (class == RunClass::Stationary).then_some(200.0 + 10.0 * case.v_mps),
     }
 }
 

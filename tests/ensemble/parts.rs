@@ -31,14 +31,18 @@ fn output_is_well_formed_in_grid_order_with_units_and_empty_fields() {
         assert!(row.iter().all(|f| !f.to_ascii_lowercase().contains("nan")));
         let status = &row[10];
         match status {
-            "failed" => assert!(row[20].contains("fake model blew up"), "{row:?}"),
+            "failed" => assert!(row[21].contains("fake model blew up"), "{row:?}"),
             "unbounded" => {
                 assert!(case.v_mps > UNBOUNDED_ABOVE_MPS);
                 assert_eq!(&row[11], "flange_climb");
                 assert!(row[12].parse::<f64>().unwrap() > 0.0);
             }
-            "stationary" => assert_eq!((&row[13], &row[16], &row[17]), (&row[14], "0", "")),
-            "periodic" => assert!(row[17].parse::<f64>().unwrap() > 0.0),
+            "stationary" => {
+                assert_eq!((&row[13], &row[16], &row[17]), (&row[14], "0", ""));
+                let settled: f64 = row[20].parse().unwrap();
+                assert_eq!(settled, 200.0 + 10.0 * case.v_mps);
+            }
+            "periodic" => assert!(row[17].parse::<f64>().unwrap() > 0.0 && row[20].is_empty()),
             other => panic!("unexpected status {other}"),
         }
     }
