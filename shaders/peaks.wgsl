@@ -1,11 +1,36 @@
 // peaks.wgsl: the online peak record of one run, the twin of `analysis::PeakTracker`
 // (src/analysis/peaks.rs) in fixed arrays: samples, the running extreme and the three
 // points of its parabola, ring buffers of the last 16 maxima and minima, tail range and
-// slopes, the first non-finite sample and the stop reason. The host starts every record
-// (tail range at -/+ f32::MAX standing for -/+ infinity) and classifies it on the CPU.
-// Host wrapper: src/ensemble/gpu/peaks.rs (`GpuTracker`, the same layout).
+// slopes, the first non-finite sample and the stop reason; and the settle test, the twin of
+// `analysis::SettleDetector` (src/analysis/settle.rs). The host starts every record (tail
+// and window ranges at -/+ f32::MAX standing for -/+ infinity) and classifies it on the CPU.
+// Host wrapper: src/ensemble/gpu/peaks.rs (`GpuTracker`, `GpuSettle`, the same layout).
 
 const PEAK_CAPACITY: u32 = 16u;
+const F32_MAX: f32 = 3.40282347e38;
+
+// The settle test of one run (`SettleDetector`): ranges of consecutive windows of
+// `window` samples; settled when, after two complete windows, the last one's range is below
+// the tolerance and at most `ratio` times the one before (or at most `floor`).
+struct Settle {
+    in_window: u32,
+    windows: u32,
+    window_min: f32,
+    window_max: f32,
+    previous_range: f32,
+    last_min: f32,
+    last_max: f32,
+    settled: u32,
+    settled_at: f32,
+}
+
+// The thresholds of the settle test (`SettleCriterion`); window 0 never settles.
+struct SettleCriterion {
+    window: u32,
+    tolerance: f32,
+    ratio: f32,
+    floor: f32,
+}
 
 struct Tracker {
     samples: u32,
@@ -37,7 +62,8 @@ struct Tracker {
     non_finite_at: f32,
     unbounded_reason: u32,
     unbounded_at: f32,
-    _pad: array<u32, 7>,
+    settle: Settle,
+    _pad: array<u32, 2>,
 }
 
 // WGSL has no isFinite: exponent bits all ones means infinite or NaN.
@@ -164,4 +190,33 @@ fn tracker_push(tr: ptr<function, Tracker>, d: f32, y: f32, tail_start: f32,
     (*tr).last_distance = d;
     (*tr).last_y = y;
     (*tr).samples = (*tr).samples + 1u;
+}
+
+// Adds one sample to the settle test (`SettleDetector::push`); true when this sample
+// settles the run.
+fn settle_push(se: ptr<function, Settle>, d: f32, y: f32, c: SettleCriterion) -> bool {
+    if (c.window == 0u || (*se).settled != 0u || !is_finite_f32(y)) {
+        return false;
+    }
+    (*se).window_min = min((*se).window_min, y);
+    (*se).window_max = max((*se).window_max, y);
+    (*se).in_window = (*se).in_window + 1u;
+    if ((*se).in_window < c.window) {
+        return false;
+    }
+    let range = (*se).window_max - (*se).window_min;
+    let shrinking = (range <= c.ratio * (*se).previous_range) | (range <= c.floor);
+    let settled = ((*se).windows >= 1u) & (range < c.tolerance) & shrinking;
+    (*se).previous_range = range;
+    (*se).last_min = (*se).window_min;
+    (*se).last_max = (*se).window_max;
+    (*se).windows = (*se).windows + 1u;
+    (*se).in_window = 0u;
+    (*se).window_min = F32_MAX;
+    (*se).window_max = -F32_MAX;
+    if (settled) {
+        (*se).settled = 1u;
+        (*se).settled_at = d;
+    }
+    return settled;
 }

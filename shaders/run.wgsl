@@ -1,15 +1,19 @@
 // run.wgsl: the batch driver, one invocation per case (the twin of `integrate` in
-// src/simulate.rs): each dispatch advances every running case by at most
+// src/simulate/mod.rs): each dispatch advances every running case by at most
 // `control.steps_per_dispatch` RK4 steps; every `sample_every` steps (0.05 m) the leading
-// wheelset's lateral displacement goes into the case's peak record and the stop criteria
-// are checked (non-finite state, y_rel beyond the tables, yaw limit, Nadal's flange-climb
-// limit exceeded for 2 m). A finished or stopped case returns at once in later dispatches;
-// a diverging case only ever writes its own slots. Uses rk4.wgsl and peaks.wgsl.
+// wheelset's lateral displacement goes into the case's peak record, the stop criteria are
+// checked (non-finite state, y_rel beyond the tables, yaw limit, Nadal's flange-climb limit
+// exceeded for 2 m), then the settle test. A finished, stopped or settled case returns at
+// once in later dispatches; a case still running at the end of a dispatch adds one to
+// `running`, which the host zeroes before a submission's last dispatch and reads back after
+// it: zero means the whole chunk is done. A diverging case only ever writes its own slots.
+// Uses rk4.wgsl and peaks.wgsl.
 // Host wrapper: src/ensemble/gpu/run.rs (`GpuCase`, `GpuState`, `GpuControl`).
 
 const STATUS_RUNNING: u32 = 0u;
 const STATUS_FINISHED: u32 = 1u;
 const STATUS_STOPPED: u32 = 2u;
+const STATUS_SETTLED: u32 = 3u;
 
 const REASON_TABLE_RANGE: u32 = 1u;
 const REASON_YAW_LIMIT: u32 = 2u;
@@ -30,6 +34,7 @@ struct CaseParams {
     min_swing: f32,
     y_limit: f32,
     yaw_limit: f32,
+    settle: SettleCriterion,
 }
 
 struct CaseState {
@@ -54,6 +59,8 @@ struct Control {
 @group(0) @binding(3) var<storage, read_write> states: array<CaseState>;
 @group(0) @binding(4) var<storage, read_write> trackers: array<Tracker>;
 @group(0) @binding(5) var<uniform> control: Control;
+// Cases still running at the end of the dispatches since the host last zeroed it.
+@group(0) @binding(8) var<storage, read_write> running: atomic<u32>;
 
 fn state_is_finite(x: ptr<function, State>) -> bool {
     var finite = true;
@@ -130,6 +137,13 @@ fn run_cases(@builtin(global_invocation_id) gid: vec3<u32>) {
                 st.status = STATUS_STOPPED;
                 break;
             }
+            var settle = tr.settle;
+            let settled = settle_push(&settle, s, x[6], c.settle);
+            tr.settle = settle;
+            if (settled) {
+                st.status = STATUS_SETTLED;
+                break;
+            }
         }
         if (step >= c.total_steps) {
             st.status = STATUS_FINISHED;
@@ -141,4 +155,7 @@ fn run_cases(@builtin(global_invocation_id) gid: vec3<u32>) {
     st.x = x;
     states[index] = st;
     trackers[index] = tr;
+    if (st.status == STATUS_RUNNING) {
+        atomicAdd(&running, 1u);
+    }
 }

@@ -3,7 +3,7 @@
 //! [`EngineArgs`] into a command's args and build the backend and run options from it.
 
 use crate::ensemble::gpu::{AdapterSelector, GpuBackend, GpuOptions};
-use crate::ensemble::{Backend, CpuBackend, RunOptions, Shard, Simulator};
+use crate::ensemble::{Backend, CpuBackend, Fallback, RunOptions, Shard, Simulator};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
@@ -11,7 +11,8 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum BackendChoice {
     /// A hardware GPU when one is available (says which), else the CPU (with a warning);
-    /// software adapters (llvmpipe) are used only with `--backend gpu`.
+    /// software adapters (llvmpipe) are used only with `--backend gpu`. After a GPU device
+    /// error the rest of the batch runs on the CPU (with a warning).
     Auto,
     /// All CPU cores (see --threads).
     Cpu,
@@ -83,7 +84,7 @@ impl EngineArgs {
     /// The backend chosen by `--backend` for `simulator`: `cpu` a rayon pool; `gpu` the GPU
     /// backend on `--adapter` (an error naming the reason when there is none or the
     /// simulator is not the vehicle model); `auto` the GPU on a hardware adapter, else the
-    /// CPU, saying which on stderr.
+    /// CPU, saying which on stderr, and the CPU for whatever is left after a device error.
     pub fn backend<'a, S: Simulator + 'a>(
         &self,
         simulator: S,
@@ -97,7 +98,8 @@ impl EngineArgs {
             BackendChoice::Auto => match self.gpu_backend(&simulator, true) {
                 Ok(gpu) => {
                     eprintln!("--backend auto: running on {}", gpu.name());
-                    Ok(Box::new(gpu))
+                    let cpu = CpuBackend::new(simulator, self.threads);
+                    Ok(Box::new(Fallback::new(Box::new(gpu), Box::new(cpu))))
                 }
                 Err(err) => {
                     let cpu = CpuBackend::new(simulator, self.threads);

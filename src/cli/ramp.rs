@@ -65,6 +65,12 @@ pub fn run_ramp(ramp: &RampArgs) -> anyhow::Result<()> {
         text += &format!("{},{},{}\n", p.distance_m, p.v_mps, p.ptp_m);
     }
     std::fs::write(&ramp.output, text).map_err(|e| InputError::io(&ramp.output, e))?;
+    if let Some((p, reason)) = points.last().and_then(|p| Some((p, p.stop?))) {
+        println!(
+            "ramp: stopped unbounded ({reason}) at {:.1} m, v = {:.2} m/s",
+            p.distance_m, p.v_mps
+        );
+    }
     match ramp_critical_speed(&points, MIN_HUNTING_PTP_M) {
         Some(v) => println!("ramp: the limit cycle dies at v_n = {v:.2} m/s"),
         None => println!(

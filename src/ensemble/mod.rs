@@ -8,6 +8,7 @@
 
 pub mod backend;
 pub mod case;
+pub mod fallback;
 pub mod gpu;
 pub mod grid;
 pub mod merge;
@@ -19,6 +20,7 @@ pub mod summary;
 
 pub use backend::{simulate_guarded, Backend, CpuBackend, OnDone, Simulator};
 pub use case::{Case, CaseKey, KEY_COLUMNS};
+pub use fallback::{DeviceBackend, DeviceFailure, Fallback};
 pub use grid::{shard, CaseGrid, Shard};
 pub use merge::{merge, MergeReport};
 pub use output::{finalize, ResultsFile, RowText, Tail, COLUMNS};

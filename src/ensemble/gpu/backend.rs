@@ -3,15 +3,18 @@
 //! that fit the device's buffer limits, run by `run.wgsl` (one invocation per case), and
 //! each case's peak record comes back and is classified on the CPU exactly as the CPU f32
 //! path classifies its own record. A device error fails the cases of its chunk (status
-//! `failed`, the message names the chunk and the device error); other chunks go on.
+//! `failed`, the message names the chunk and the device error); other chunks go on. As a
+//! [`DeviceBackend`] (what `--backend auto` runs, inside a [`crate::ensemble::Fallback`]) it
+//! stops at the first device error instead, leaving the rest of the batch to the CPU.
 
 use super::context::{AdapterSelector, GpuContext, GpuError};
 use super::peaks::GpuTracker;
 use super::run::{GpuCase, GpuState, RunPipeline, WORKGROUP_SIZE};
 use super::table::GpuTable;
-use crate::analysis::{classify, Tolerances, DEFAULT_MIN_SWING_M};
-use crate::ensemble::{Backend, Case, OnDone, Summary};
+use crate::analysis::{classify_run, Tolerances, DEFAULT_MIN_SWING_M};
+use crate::ensemble::{Backend, Case, DeviceBackend, DeviceFailure, OnDone, Summary};
 use crate::simulate::{Precision, Simulation, StepPlan};
+use std::sync::Mutex;
 
 /// Tuning of the GPU batch (defaults: [`GpuOptions::default`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -25,6 +28,8 @@ pub struct GpuOptions {
     pub work_per_dispatch: u64,
     /// Dispatches per queue submission (the host waits for each submission).
     pub dispatches_per_submit: u32,
+    /// Test hook: chunk `n` (1-based) fails as a device error would, before it runs.
+    pub inject_device_error_in_chunk: Option<usize>,
 }
 
 impl Default for GpuOptions {
@@ -34,8 +39,18 @@ impl Default for GpuOptions {
             max_chunk_cases: 16_384,
             work_per_dispatch: 1 << 20,
             dispatches_per_submit: 4,
+            inject_device_error_in_chunk: None,
         }
     }
+}
+
+/// What the chunks run so far took: chunks, queue submissions, and the submissions their
+/// longest cases' plans need (without the early exit once no case is running).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct GpuStats {
+    pub chunks: u64,
+    pub submissions: u64,
+    pub planned_submissions: u64,
 }
 
 /// RK4 steps per dispatch on a software (CPU-type) adapter. Mesa's llvmpipe (lavapipe)
@@ -66,6 +81,7 @@ pub struct GpuBackend {
     table: GpuTable,
     simulation: Simulation,
     pub options: GpuOptions,
+    stats: Mutex<GpuStats>,
 }
 
 impl GpuBackend {
@@ -89,7 +105,13 @@ impl GpuBackend {
             table,
             simulation,
             options,
+            stats: Mutex::new(GpuStats::default()),
         })
+    }
+
+    /// Totals over every chunk this backend has run.
+    pub fn stats(&self) -> GpuStats {
+        *self.stats.lock().unwrap_or_else(|e| e.into_inner())
     }
 
     /// Most cases one chunk may hold: the options' cap and the device's storage binding and
@@ -149,6 +171,7 @@ impl GpuBackend {
                 min_swing: DEFAULT_MIN_SWING_M as f32,
                 y_limit: plan.y_limit as f32,
                 yaw_limit: plan.yaw_limit as f32,
+                settle: (&plan.settle).into(),
             },
             state: GpuState::start(&prepared.x0),
             cant_m: prepared.track.cant_m,
@@ -156,58 +179,62 @@ impl GpuBackend {
         })
     }
 
-    /// Runs one chunk and reports its cases.
+    /// Runs chunk `number` (1-based) and reports its cases; a device error is returned as
+    /// its message (naming the chunk and the device), with no case of the chunk reported.
     fn run_chunk(
         &self,
         number: usize,
         chunk: &[Ready],
         on_done: &mut OnDone<'_>,
-    ) -> anyhow::Result<()> {
+    ) -> anyhow::Result<Result<(), String>> {
         let cases: Vec<GpuCase> = chunk.iter().map(|r| r.case).collect();
         let states: Vec<GpuState> = chunk.iter().map(|r| r.state).collect();
-        let result = self.pipeline.run_chunk(
-            &self.context,
-            &self.table,
-            &cases,
-            &states,
-            self.steps_per_dispatch(chunk.len()),
-            self.options.dispatches_per_submit,
-        );
-        match result {
-            Ok(out) => {
-                for ((ready, state), tracker) in chunk.iter().zip(&out.states).zip(&out.trackers) {
-                    on_done(ready.index, summary(ready, state, tracker))?;
-                }
-            }
+        let result = if self.options.inject_device_error_in_chunk == Some(number) {
+            Err(GpuError::Run {
+                what: "running the chunk".into(),
+                reason: "device lost (injected by the test hook)".into(),
+            })
+        } else {
+            self.pipeline.run_chunk(
+                &self.context,
+                &self.table,
+                &cases,
+                &states,
+                self.steps_per_dispatch(chunk.len()),
+                self.options.dispatches_per_submit,
+            )
+        };
+        let out = match result {
+            Ok(out) => out,
             Err(err) => {
-                let message = format!(
+                return Ok(Err(format!(
                     "GPU chunk {number} ({} cases) on {} failed: {err}",
                     chunk.len(),
                     self.context.adapter.info.name
-                );
-                for ready in chunk {
-                    on_done(ready.index, Summary::failed(&message))?;
-                }
+                )))
             }
+        };
+        {
+            let mut stats = self.stats.lock().unwrap_or_else(|e| e.into_inner());
+            stats.chunks += 1;
+            stats.submissions += out.submissions;
+            stats.planned_submissions += out.planned_submissions;
         }
-        Ok(())
-    }
-}
-
-/// The summary of a case from its final state and peak record.
-fn summary(ready: &Ready, state: &GpuState, tracker: &GpuTracker) -> Summary {
-    let record = tracker.to_tracker(ready.case.tail_start, ready.case.min_swing);
-    let classification = classify(&record, &Tolerances::default(), ready.speed_mps);
-    let final_state = state.x.iter().map(|&v| v as f64).collect();
-    Summary::classified(&classification, Some(ready.cant_m), Some(final_state))
-}
-
-impl Backend for GpuBackend {
-    fn name(&self) -> String {
-        self.context.name()
+        for ((ready, state), tracker) in chunk.iter().zip(&out.states).zip(&out.trackers) {
+            on_done(ready.index, summary(ready, state, tracker))?;
+        }
+        Ok(Ok(()))
     }
 
-    fn run(&self, cases: &[Case], on_done: &mut OnDone<'_>) -> anyhow::Result<()> {
+    /// Sets every case up (reporting those that cannot run), then runs the chunks. A device
+    /// error fails its chunk's cases and the next chunk runs, or, with `stop_at_device_error`,
+    /// ends the run and is returned with the cases not reported.
+    fn run_chunks(
+        &self,
+        cases: &[Case],
+        on_done: &mut OnDone<'_>,
+        stop_at_device_error: bool,
+    ) -> anyhow::Result<Option<DeviceFailure>> {
         use rayon::prelude::*;
         let prepared: Vec<Result<Ready, String>> = cases
             .par_iter()
@@ -221,9 +248,51 @@ impl Backend for GpuBackend {
                 Err(reason) => on_done(index, Summary::failed(reason))?,
             }
         }
-        for (number, chunk) in ready.chunks(self.chunk_capacity()).enumerate() {
-            self.run_chunk(number + 1, chunk, on_done)?;
+        let capacity = self.chunk_capacity();
+        for (number, chunk) in ready.chunks(capacity).enumerate() {
+            let Err(message) = self.run_chunk(number + 1, chunk, on_done)? else {
+                continue;
+            };
+            if stop_at_device_error {
+                let unreported = ready[number * capacity..].iter().map(|r| r.index);
+                return Ok(Some(DeviceFailure {
+                    error: message,
+                    unreported: unreported.collect(),
+                }));
+            }
+            for r in chunk {
+                on_done(r.index, Summary::failed(&message))?;
+            }
         }
-        Ok(())
+        Ok(None)
+    }
+}
+
+/// The summary of a case from its final state and peak record.
+fn summary(ready: &Ready, state: &GpuState, tracker: &GpuTracker) -> Summary {
+    let record = tracker.to_tracker(ready.case.tail_start, ready.case.min_swing);
+    let settle = tracker.settle.to_detector(&ready.case.settle);
+    let classification = classify_run(&record, &settle, &Tolerances::default(), ready.speed_mps);
+    let final_state = state.x.iter().map(|&v| v as f64).collect();
+    Summary::classified(&classification, Some(ready.cant_m), Some(final_state))
+}
+
+impl Backend for GpuBackend {
+    fn name(&self) -> String {
+        self.context.name()
+    }
+
+    fn run(&self, cases: &[Case], on_done: &mut OnDone<'_>) -> anyhow::Result<()> {
+        self.run_chunks(cases, on_done, false).map(|_| ())
+    }
+}
+
+impl DeviceBackend for GpuBackend {
+    fn run_until_device_error(
+        &self,
+        cases: &[Case],
+        on_done: &mut OnDone<'_>,
+    ) -> anyhow::Result<Option<DeviceFailure>> {
+        self.run_chunks(cases, on_done, true)
     }
 }

@@ -214,20 +214,35 @@ impl GpuContext {
             })
     }
 
+    /// A `MAP_READ` buffer of `size` bytes that copies land in for [`Self::read_mapped`].
+    pub fn staging(&self, label: &str, size: u64) -> wgpu::Buffer {
+        self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+
     /// Copies `buffer` (a `COPY_SRC` buffer of `T`s) back to the host. The GPU cannot map a
     /// storage buffer for reading, so it is copied into a `MAP_READ` staging buffer, and the
     /// device is polled until the map callback has run.
     pub fn read_back<T: Pod>(&self, what: &str, buffer: &wgpu::Buffer) -> Result<Vec<T>, GpuError> {
         let size = buffer.size();
-        let staging = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("railstab staging"),
-            size,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let staging = self.staging("railstab staging", size);
         let mut encoder = self.device.create_command_encoder(&Default::default());
         encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
         self.queue.submit([encoder.finish()]);
+        self.read_mapped(what, &staging)
+    }
+
+    /// The content of the staging buffer `staging` (its copies submitted): maps it, waits for
+    /// the map, copies the data out and unmaps it again (so it can be reused).
+    pub fn read_mapped<T: Pod>(
+        &self,
+        what: &str,
+        staging: &wgpu::Buffer,
+    ) -> Result<Vec<T>, GpuError> {
         let (sender, receiver) = std::sync::mpsc::channel();
         staging.map_async(wgpu::MapMode::Read, .., move |result| {
             let _ = sender.send(result);

@@ -22,12 +22,12 @@ pub mod run;
 pub mod shaders;
 pub mod table;
 
-pub use backend::{GpuBackend, GpuOptions};
+pub use backend::{GpuBackend, GpuOptions, GpuStats};
 pub use context::{
     gpu_required, list_adapters, AdapterSelector, AdapterSummary, GpuContext, GpuError,
 };
 pub use model::GpuParams;
-pub use peaks::GpuTracker;
+pub use peaks::{GpuSettle, GpuSettleCriterion, GpuTracker};
 pub use run::{GpuCase, GpuState, RunPipeline};
 
 #[cfg(test)]

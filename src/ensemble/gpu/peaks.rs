@@ -1,9 +1,89 @@
 //! Host side of `peaks.wgsl`: [`GpuTracker`], the per-case peak record in the layout the
-//! shader builds it, its initial value, and its conversion into the CPU's
-//! [`PeakTracker<f32>`] (which the CPU classifies exactly as it classifies its own runs).
+//! shader builds it, with the settle test [`GpuSettle`] and its thresholds
+//! [`GpuSettleCriterion`], their initial values, and their conversion into the CPU's
+//! [`PeakTracker<f32>`] and [`SettleDetector<f32>`] (which the CPU classifies exactly as it
+//! classifies its own runs).
 
-use crate::analysis::{PeakRing, PeakTracker, Unbounded, UnboundedReason, PEAK_CAPACITY};
+use crate::analysis::{
+    PeakRing, PeakTracker, SettleCriterion, SettleDetector, Unbounded, UnboundedReason,
+    PEAK_CAPACITY,
+};
 use bytemuck::{Pod, Zeroable};
+
+/// Mirror of WGSL `SettleCriterion` (peaks.wgsl): [`SettleCriterion`] in f32.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuSettleCriterion {
+    /// Samples per window; 0 never settles.
+    pub window: u32,
+    pub tolerance: f32,
+    pub ratio: f32,
+    pub floor: f32,
+}
+const _: () = assert!(std::mem::size_of::<GpuSettleCriterion>() == 4 * 4);
+
+impl From<&SettleCriterion> for GpuSettleCriterion {
+    fn from(c: &SettleCriterion) -> GpuSettleCriterion {
+        GpuSettleCriterion {
+            window: c.window_samples,
+            tolerance: c.tolerance_m as f32,
+            ratio: c.max_ratio as f32,
+            floor: c.floor_m as f32,
+        }
+    }
+}
+
+impl GpuSettleCriterion {
+    pub fn criterion(&self) -> SettleCriterion {
+        SettleCriterion {
+            window_samples: self.window,
+            tolerance_m: self.tolerance as f64,
+            max_ratio: self.ratio as f64,
+            floor_m: self.floor as f64,
+        }
+    }
+}
+
+/// Mirror of WGSL `Settle` (peaks.wgsl): the fields of [`SettleDetector`].
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuSettle {
+    pub in_window: u32,
+    pub windows: u32,
+    pub window_min: f32,
+    pub window_max: f32,
+    pub previous_range: f32,
+    pub last_min: f32,
+    pub last_max: f32,
+    pub settled: u32,
+    pub settled_at: f32,
+}
+const _: () = assert!(std::mem::size_of::<GpuSettle>() == 9 * 4);
+
+impl GpuSettle {
+    /// The CPU detector with the same content, for `criterion`.
+    pub fn to_detector(&self, criterion: &GpuSettleCriterion) -> SettleDetector<f32> {
+        let mut d = SettleDetector::<f32>::new(&criterion.criterion());
+        d.in_window = self.in_window;
+        d.window_min_m = infinite(self.window_min);
+        d.window_max_m = infinite(self.window_max);
+        d.windows = self.windows;
+        d.previous_range_m = self.previous_range;
+        d.last_min_m = self.last_min;
+        d.last_max_m = self.last_max;
+        d.settled_at_m = (self.settled != 0).then_some(self.settled_at);
+        d
+    }
+}
+
+/// `-/+ f32::MAX` (the shader's stand-in for an infinity) as the infinity it stands for.
+fn infinite(v: f32) -> f32 {
+    if v.abs() == f32::MAX {
+        v * f32::INFINITY
+    } else {
+        v
+    }
+}
 
 /// Mirror of WGSL `Tracker` (peaks.wgsl), field for field.
 #[repr(C)]
@@ -38,9 +118,10 @@ pub struct GpuTracker {
     pub non_finite_at: f32,
     pub unbounded_reason: u32,
     pub unbounded_at: f32,
-    pub _pad: [u32; 7],
+    pub settle: GpuSettle,
+    pub _pad: [u32; 2],
 }
-const _: () = assert!(std::mem::size_of::<GpuTracker>() == 96 * 4);
+const _: () = assert!(std::mem::size_of::<GpuTracker>() == 100 * 4);
 
 /// Stop reasons as run.wgsl numbers them (0: none).
 pub fn reason_of(code: u32) -> Option<UnboundedReason> {
@@ -54,12 +135,17 @@ pub fn reason_of(code: u32) -> Option<UnboundedReason> {
 }
 
 impl GpuTracker {
-    /// An empty record (the tail range starts at -/+ `f32::MAX`, standing for -/+ infinity:
-    /// the shader never sees an infinity).
+    /// An empty record (the tail and settle-window ranges start at -/+ `f32::MAX`, standing
+    /// for -/+ infinity: the shader never sees an infinity).
     pub fn empty() -> GpuTracker {
         GpuTracker {
             tail_max: -f32::MAX,
             tail_min: f32::MAX,
+            settle: GpuSettle {
+                window_min: f32::MAX,
+                window_max: -f32::MAX,
+                ..GpuSettle::zeroed()
+            },
             ..GpuTracker::zeroed()
         }
     }
@@ -80,13 +166,6 @@ impl GpuTracker {
             count: self.min_count,
         };
         t.first_peak_is_max = self.first_peak_is_max != 0;
-        let infinite = |v: f32| {
-            if v.abs() == f32::MAX {
-                v * f32::INFINITY
-            } else {
-                v
-            }
-        };
         t.tail_max_m = infinite(self.tail_max);
         t.tail_min_m = infinite(self.tail_min);
         t.tail_first_slope = self.tail_first_slope;

@@ -1,11 +1,12 @@
 //! Host side of `run.wgsl` (and `rk4.wgsl`): the per-case buffers ([`GpuCase`] parameters,
 //! [`GpuState`] states, [`GpuTracker`] peak records), the batch pipeline, and one chunk's run:
-//! upload, a bounded number of RK4 steps per dispatch, dispatches until the longest case is
-//! done, then the read-back of the states and records only.
+//! upload, a bounded number of RK4 steps per dispatch, submissions of a few dispatches until
+//! the longest case's plan is done or (early exit) no case of the chunk is still running,
+//! then the read-back of the states and records only.
 
 use super::context::{GpuContext, GpuError};
 use super::model::GpuParams;
-use super::peaks::GpuTracker;
+use super::peaks::{GpuSettleCriterion, GpuTracker};
 use super::shaders;
 use super::table::GpuTable;
 use crate::model::N_STATE;
@@ -25,13 +26,16 @@ pub struct GpuCase {
     pub min_swing: f32,
     pub y_limit: f32,
     pub yaw_limit: f32,
+    pub settle: GpuSettleCriterion,
 }
-const _: () = assert!(std::mem::size_of::<GpuCase>() == 40 * 4);
+const _: () = assert!(std::mem::size_of::<GpuCase>() == 44 * 4);
 
-/// Case still running, finished its distance, or stopped by a stop criterion.
+/// Case still running, finished its distance, stopped by a stop criterion, or stopped
+/// because it settled.
 pub const STATUS_RUNNING: u32 = 0;
 pub const STATUS_FINISHED: u32 = 1;
 pub const STATUS_STOPPED: u32 = 2;
+pub const STATUS_SETTLED: u32 = 3;
 
 /// Mirror of WGSL `CaseState` (run.wgsl).
 #[repr(C)]
@@ -117,11 +121,14 @@ pub fn grid(count: u32, max_per_dimension: u32) -> (u32, u32, u32) {
     (x, y, x * WORKGROUP_SIZE)
 }
 
-/// One chunk's result: final states and peak records, in case order.
+/// One chunk's result: final states and peak records, in case order, and how many
+/// submissions it took against the number its longest case's plan needs.
 #[derive(Debug, Clone)]
 pub struct ChunkResult {
     pub states: Vec<GpuState>,
     pub trackers: Vec<GpuTracker>,
+    pub submissions: u64,
+    pub planned_submissions: u64,
 }
 
 impl RunPipeline {
@@ -133,7 +140,10 @@ impl RunPipeline {
 
     /// Runs one chunk of cases to the end: `steps_per_dispatch` RK4 steps per case per
     /// dispatch, `dispatches_per_submit` dispatches per submission, waiting for each
-    /// submission (so no single submission runs long and errors surface per chunk).
+    /// submission (so no single submission runs long and errors surface per chunk). The
+    /// shader counts the cases still running after a submission's last dispatch (the counter
+    /// is zeroed just before it); that 4-byte count comes back with each submission, and the
+    /// chunk ends early once it is zero: every case finished, stopped or settled.
     pub fn run_chunk(
         &self,
         ctx: &GpuContext,
@@ -147,11 +157,12 @@ impl RunPipeline {
         let (gx, gy, row_stride) = grid(count, ctx.limits.max_compute_workgroups_per_dimension);
         let trackers = vec![GpuTracker::empty(); cases.len()];
         let copy = wgpu::BufferUsages::COPY_SRC;
-        let (case_buf, state_buf, tracker_buf, control_buf, bind_group) =
-            ctx.capture("uploading the chunk", || {
+        let (case_buf, state_buf, tracker_buf, control_buf, running_buf, bind_group) = ctx
+            .capture("uploading the chunk", || {
                 let case_buf = ctx.storage("railstab cases", cases, wgpu::BufferUsages::empty());
                 let state_buf = ctx.storage("railstab states", states, copy);
                 let tracker_buf = ctx.storage("railstab records", &trackers, copy);
+                let running_buf = ctx.storage("railstab running", &[0u32], copy);
                 let control = GpuControl {
                     case_count: count,
                     steps_per_dispatch: steps_per_dispatch.max(1),
@@ -167,6 +178,7 @@ impl RunPipeline {
                     (3, &state_buf),
                     (4, &tracker_buf),
                     (5, &control_buf),
+                    (8, &running_buf),
                 ]
                 .map(|(binding, buffer)| wgpu::BindGroupEntry {
                     binding,
@@ -177,7 +189,14 @@ impl RunPipeline {
                     layout: &layout,
                     entries: &entries,
                 });
-                Ok((case_buf, state_buf, tracker_buf, control_buf, bind_group))
+                Ok((
+                    case_buf,
+                    state_buf,
+                    tracker_buf,
+                    control_buf,
+                    running_buf,
+                    bind_group,
+                ))
             })?;
         // Every case needs total_steps + 1 loop passes (the last one only samples).
         let longest = cases
@@ -186,28 +205,51 @@ impl RunPipeline {
             .max()
             .unwrap_or(0);
         let dispatches = longest.div_ceil(steps_per_dispatch.max(1) as u64);
-        let mut done = 0u64;
+        let per_submit = dispatches_per_submit.max(1) as u64;
+        let staging = ctx.staging("railstab running read-back", 4);
+        let (mut done, mut submissions) = (0u64, 0u64);
         while done < dispatches {
-            let batch = (dispatches - done).min(dispatches_per_submit.max(1) as u64);
-            ctx.capture("running the chunk", || {
+            let batch = (dispatches - done).min(per_submit);
+            let running = ctx.capture("running the chunk", || {
                 let mut encoder = ctx.device.create_command_encoder(&Default::default());
-                {
-                    let mut pass = encoder.begin_compute_pass(&Default::default());
-                    pass.set_pipeline(&self.pipeline);
-                    pass.set_bind_group(0, &bind_group, &[]);
-                    for _ in 0..batch {
-                        pass.dispatch_workgroups(gx, gy, 1);
-                    }
-                }
+                self.encode_dispatches(&mut encoder, &bind_group, (gx, gy), batch - 1);
+                encoder.clear_buffer(&running_buf, 0, None);
+                self.encode_dispatches(&mut encoder, &bind_group, (gx, gy), 1);
+                encoder.copy_buffer_to_buffer(&running_buf, 0, &staging, 0, 4);
                 ctx.queue.submit([encoder.finish()]);
-                ctx.wait("running the chunk")
+                ctx.read_mapped::<u32>("running the chunk", &staging)
             })?;
             done += batch;
+            submissions += 1;
+            if running.first() == Some(&0) {
+                break;
+            }
         }
-        drop((case_buf, control_buf));
+        drop((case_buf, control_buf, running_buf));
         Ok(ChunkResult {
             states: ctx.read_back("reading the states", &state_buf)?,
             trackers: ctx.read_back("reading the peak records", &tracker_buf)?,
+            submissions,
+            planned_submissions: dispatches.div_ceil(per_submit),
         })
+    }
+
+    /// Records `count` dispatches of the whole chunk in one compute pass.
+    fn encode_dispatches(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        bind_group: &wgpu::BindGroup,
+        (gx, gy): (u32, u32),
+        count: u64,
+    ) {
+        if count == 0 {
+            return;
+        }
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, bind_group, &[]);
+        for _ in 0..count {
+            pass.dispatch_workgroups(gx, gy, 1);
+        }
     }
 }

@@ -185,7 +185,7 @@ mod batch {
 
     /// A run from 12 mm off centre with a lateral velocity of 2 m/s of the leading
     /// wheelset (a hard lateral impact): it leaves the contact tables within a metre.
-    fn impact(v_mps: f64) -> Case {
+    pub(super) fn impact(v_mps: f64) -> Case {
         let mut c = case(f64::INFINITY, v_mps, 0.012, 100.0);
         let p = hsfv1().prepare(&c, Precision::F32).unwrap();
         let mut x = p.x0;
@@ -194,9 +194,19 @@ mod batch {
         c
     }
 
+    /// A curved run (R 1200 m, 20 m/s, 3 mm) that decays and settles after 200 m of its
+    /// 400 m (dt 0.5 ms, within the step-size range that gives the same stationary
+    /// solution, to keep the test short on a software adapter).
+    pub(super) fn settling(distance_m: f64) -> Case {
+        Case {
+            dt_s: 5e-4,
+            ..case(1200.0, 20.0, 3e-3, distance_m)
+        }
+    }
+
     /// Periodic (straight and curved, small and large cycles), irregular, stationary (in
-    /// a curve) and unbounded runs, short distances (on CPU f32: periodic x 4, irregular,
-    /// stationary, unbounded).
+    /// a curve), settling and unbounded runs, short distances (on CPU f32: periodic x 4,
+    /// irregular, stationary, stationary settled early, unbounded).
     pub(super) fn mixed_batch() -> Vec<Case> {
         vec![
             case(f64::INFINITY, 20.0, 1e-3, 120.0),
@@ -206,6 +216,7 @@ mod batch {
             case(f64::INFINITY, 110.0, 1e-2, 150.0),
             case(300.0, 35.0, 0.0, 150.0),
             impact(60.0),
+            settling(400.0),
         ]
     }
 
@@ -260,8 +271,8 @@ mod batch {
         );
         for (i, (g, c)) in gpu_summaries.iter().zip(&cpu).enumerate() {
             eprintln!(
-                "case {i}: gpu {} max {:?} min {:?} ptp {:?} | cpu {} max {:?} min {:?} ptp {:?}",
-                g.status, g.y_max_m, g.y_min_m, g.ptp_m, c.status, c.y_max_m, c.y_min_m, c.ptp_m
+                "case {i}: gpu {} max {:?} min {:?} ptp {:?} settled {:?} | cpu {} max {:?} min {:?} ptp {:?} settled {:?}",
+                g.status, g.y_max_m, g.y_min_m, g.ptp_m, g.settled_m, c.status, c.y_max_m, c.y_min_m, c.ptp_m, c.settled_m
             );
         }
         for class in [
@@ -274,6 +285,11 @@ mod batch {
                 "no {class} case"
             );
         }
+        let settled = cpu.last().and_then(|s| s.settled_m);
+        assert!(
+            settled.is_some_and(|d| d < 300.0),
+            "the settling case settles early on the CPU: {settled:?}"
+        );
         for (i, (g, c)) in gpu_summaries.iter().zip(&cpu).enumerate() {
             assert_eq!(g.status, c.status, "case {i}: {g:?}\n{c:?}");
             assert_eq!(
@@ -281,6 +297,10 @@ mod batch {
                 c.unbounded.map(|u| u.reason),
                 "case {i}"
             );
+            match (g.settled_m, c.settled_m) {
+                (Some(a), Some(b)) => assert!((a - b).abs() < 0.01, "case {i}: {a} vs {b}"),
+                (a, b) => assert_eq!(a, b, "case {i}: settled_m"),
+            }
             close("y_max", i, g.y_max_m, c.y_max_m);
             close("y_min", i, g.y_min_m, c.y_min_m);
             close("ptp", i, g.ptp_m, c.ptp_m);
@@ -311,6 +331,127 @@ mod batch {
             let alone = run(&backend, std::slice::from_ref(case));
             assert_eq!(alone[0], chunked[i], "case {i}");
         }
+    }
+}
+
+/// Early exit, the `auto` fallback after a device error, and `--backend gpu` failing the
+/// chunk instead.
+mod early_exit_and_fallback {
+    use super::batch::{impact, run, settling};
+    use super::{gpu, hsfv1};
+    use crate::analysis::RunClass;
+    use crate::ensemble::gpu::{GpuBackend, GpuOptions};
+    use crate::ensemble::{
+        Backend, Case, CpuBackend, DeviceBackend, DeviceFailure, Fallback, OnDone, Status,
+    };
+    use std::cell::RefCell;
+
+    #[test]
+    fn chunk_whose_cases_all_stop_early_ends_long_before_its_plan() {
+        if gpu().is_none() {
+            return;
+        }
+        let backend = GpuBackend::new(hsfv1().clone(), GpuOptions::default()).unwrap();
+        let mut cases: Vec<Case> = [50.0, 60.0, 70.0]
+            .map(|v| Case {
+                distance_m: 2000.0,
+                ..impact(v)
+            })
+            .to_vec();
+        cases.push(settling(2000.0));
+        let summaries = run(&backend, &cases);
+        for s in &summaries[..3] {
+            assert_eq!(s.class(), Some(RunClass::Unbounded), "{s:?}");
+        }
+        let last = &summaries[3];
+        assert_eq!(last.class(), Some(RunClass::Stationary), "{last:?}");
+        assert!(last.settled_m.is_some_and(|d| d < 300.0), "{last:?}");
+        let stats = backend.stats();
+        eprintln!("early exit: {stats:?}");
+        assert_eq!(stats.chunks, 1);
+        assert!(
+            stats.submissions >= 1 && stats.submissions * 5 <= stats.planned_submissions,
+            "{stats:?}"
+        );
+    }
+
+    /// The GPU backend seen through a reference (one compiled pipeline for both runs).
+    struct Borrowed<'a>(&'a GpuBackend);
+    impl Backend for Borrowed<'_> {
+        fn name(&self) -> String {
+            self.0.name()
+        }
+        fn run(&self, cases: &[Case], on_done: &mut OnDone<'_>) -> anyhow::Result<()> {
+            self.0.run(cases, on_done)
+        }
+    }
+    impl DeviceBackend for Borrowed<'_> {
+        fn run_until_device_error(
+            &self,
+            cases: &[Case],
+            on_done: &mut OnDone<'_>,
+        ) -> anyhow::Result<Option<DeviceFailure>> {
+            self.0.run_until_device_error(cases, on_done)
+        }
+    }
+
+    #[test]
+    fn injected_device_error_fails_the_chunk_on_gpu_and_falls_back_to_cpu_on_auto() {
+        if gpu().is_none() {
+            return;
+        }
+        let sim = hsfv1();
+        let cases: Vec<Case> = super::batch::mixed_batch()
+            .into_iter()
+            .take(5)
+            .map(|c| Case {
+                distance_m: 30.0,
+                ..c
+            })
+            .collect();
+        let options = GpuOptions {
+            max_chunk_cases: 2,
+            inject_device_error_in_chunk: Some(2),
+            ..GpuOptions::default()
+        };
+        let backend = GpuBackend::new(sim.clone(), options).unwrap();
+        // --backend gpu: chunk 2 (cases 2 and 3) fails with the error, chunks 1 and 3 run.
+        let alone = run(&backend, &cases);
+        for (i, s) in alone.iter().enumerate() {
+            if i == 2 || i == 3 {
+                let text = s.failure.as_deref().unwrap_or_default();
+                assert_eq!(s.status, Status::Failed, "case {i}");
+                assert!(
+                    text.contains("GPU chunk 2") && text.contains("injected"),
+                    "{text}"
+                );
+            } else {
+                assert_ne!(s.status, Status::Failed, "case {i}: {s:?}");
+            }
+        }
+        // auto: a warning naming the error, then cases 2.. on the CPU.
+        let warnings = RefCell::new(Vec::<String>::new());
+        let auto = Fallback::new(
+            Box::new(Borrowed(&backend)),
+            Box::new(CpuBackend::new(sim.clone(), 1)),
+        )
+        .with_warnings(|w| warnings.borrow_mut().push(w.to_string()));
+        let fell = run(&auto, &cases);
+        drop(auto);
+        let cpu = run(&CpuBackend::new(sim.clone(), 1), &cases[2..]);
+        assert_eq!(fell[..2], alone[..2], "chunk 1 ran on the GPU");
+        assert_eq!(
+            fell[2..],
+            cpu[..],
+            "the failed chunk and the rest ran on the CPU"
+        );
+        let warnings = warnings.into_inner();
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        let w = &warnings[0];
+        assert!(
+            w.contains("GPU chunk 2") && w.contains("injected") && w.contains("remaining 3"),
+            "{w}"
+        );
     }
 }
 
