@@ -423,3 +423,6 @@ fn record<R: Real>(model: &Model<R>, x: &[R], s: f64, out: &mut Series) {
         .map(|v| v.as_f64()),
     );
 }
+
+#[cfg(test)]
+mod tests;

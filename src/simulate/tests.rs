@@ -1,0 +1,74 @@
+//! The stop criteria shared by constant-speed runs and ramps, on states built to trip each.
+
+use super::*;
+use crate::ensemble::gpu::tests::hsfv1;
+
+fn straight_case() -> RunCase {
+    RunCase {
+        track: Track::straight(),
+        speed_mps: 30.0,
+        y0_m: 0.0,
+        yaw0_rad: 0.0,
+        distance_m: 100.0,
+        dt_s: DEFAULT_DT_S,
+        precision: Precision::F64,
+        early_stop: true,
+    }
+}
+
+/// The model, its stationary state and fresh stop criteria of the straight case.
+fn setup() -> (Model<f64>, Vec<f64>, StopCriteria) {
+    let sim = hsfv1();
+    let case = straight_case();
+    let model = sim.model(&sim.track_case(&case.track, case.speed_mps).unwrap());
+    let x = stationary_state(&model).unwrap();
+    let stops = StopCriteria::of(&StepPlan::of(&case, &model.table));
+    (model, x, stops)
+}
+
+#[test]
+fn stationary_state_goes_on() {
+    let (model, x, mut stops) = setup();
+    assert_eq!(stops.check(&model, &x, 0.0), None);
+}
+
+#[test]
+fn each_stop_criterion_names_its_reason() {
+    let (model, x, stops) = setup();
+    let tripped = |edit: &dyn Fn(&mut Vec<f64>)| {
+        let mut x = x.clone();
+        edit(&mut x);
+        stops.clone().check(&model, &x, 10.0)
+    };
+    assert_eq!(
+        tripped(&|x| x[N_STATE - 1] = f64::NAN),
+        Some(UnboundedReason::NonFinite)
+    );
+    assert_eq!(
+        tripped(&|x| x[wheelset(1) + WS_Y] += 0.02),
+        Some(UnboundedReason::TableRangeExceeded)
+    );
+    let yaw = 1.1 * stops.yaw_limit;
+    assert_eq!(
+        tripped(&|x| x[wheelset(0) + WS_YAW] = yaw),
+        Some(UnboundedReason::YawLimit)
+    );
+}
+
+#[test]
+fn plan_settles_only_with_early_stop() {
+    let (model, _, _) = setup();
+    let on = StepPlan::of(&straight_case(), &model.table);
+    let off = StepPlan::of(
+        &RunCase {
+            early_stop: false,
+            ..straight_case()
+        },
+        &model.table,
+    );
+    // 30 m/s: a sample every 7 steps of 7.5 mm, 1905 samples to the 100 m window.
+    let spacing = on.sample_every as f64 * 30.0 * DEFAULT_DT_S;
+    let window_m = on.settle.window_samples as f64 * spacing;
+    assert!((window_m - 100.0).abs() <= 0.5 * spacing, "{window_m}");
+    assert_eq!(off.settle.window_samples, 0);
+}
