@@ -44,6 +44,40 @@ fn simulate_prints_json_and_writes_series_and_plot() {
         .contains("Phase plane"));
 }
 
+/// A decaying run stops once settled (the series ends there); `--no-early-stop` runs it to
+/// the end, with the same class.
+#[test]
+fn settled_run_stops_early_unless_told_not_to() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| {
+        let csv = dir.path().join(format!("run{}.csv", extra.len()));
+        let mut args = vec!["simulate", "--v", "20", "--distance", "500", "--json", "-o"];
+        args.push(csv.to_str().unwrap());
+        args.extend(extra);
+        let out = ok(&args);
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let last = std::fs::read_to_string(&csv).unwrap();
+        let last_distance: f64 = last
+            .lines()
+            .last()
+            .and_then(|l| l.split(',').next())
+            .and_then(|d| d.parse().ok())
+            .unwrap();
+        (json, last_distance)
+    };
+    let (early, early_end) = run(&[]);
+    let (full, full_end) = run(&["--no-early-stop"]);
+    assert_eq!(early["status"], "stationary");
+    assert_eq!(full["status"], "stationary");
+    let settled = early["settled_m"].as_f64().expect("settled_m");
+    assert!(
+        settled < 450.0 && (early_end - settled).abs() < 0.2,
+        "{early}"
+    );
+    assert!(full["settled_m"].is_null(), "{full}");
+    assert!((full_end - 500.0).abs() < 0.2, "{full_end}");
+}
+
 #[test]
 fn simulate_rejects_bad_input() {
     let bad = railstab(&["simulate", "--v=-5"]);
