@@ -10,7 +10,7 @@ fn straight_case() -> RunCase {
         y0_m: 0.0,
         yaw0_rad: 0.0,
         distance_m: 100.0,
-        dt_s: DEFAULT_DT_S,
+        dt_s: 2.5e-4,
         precision: Precision::F64,
         early_stop: true,
     }
@@ -67,7 +67,7 @@ fn plan_settles_only_with_early_stop() {
         &model.table,
     );
     // 30 m/s: a sample every 7 steps of 7.5 mm, 1905 samples to the 100 m window.
-    let spacing = on.sample_every as f64 * 30.0 * DEFAULT_DT_S;
+    let spacing = on.sample_every as f64 * 30.0 * straight_case().dt_s;
     let window_m = on.settle.window_samples as f64 * spacing;
     assert!((window_m - 100.0).abs() <= 0.5 * spacing, "{window_m}");
     assert_eq!(off.settle.window_samples, 0);
