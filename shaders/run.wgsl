@@ -20,6 +20,9 @@ const REASON_YAW_LIMIT: u32 = 2u;
 const REASON_FLANGE_CLIMB: u32 = 3u;
 const REASON_NON_FINITE: u32 = 4u;
 
+// Contact angle beyond which a wheel counts as flanging for Nadal's criterion [rad].
+const FLANGE_ANGLE: f32 = 0.8;
+
 // Nadal's limit must hold for this distance before the run stops [m].
 const CLIMB_DISTANCE_M: f32 = 2.0;
 
@@ -76,7 +79,7 @@ fn wheel_climbs(w: WheelForce, sigma: f32, mu: f32) -> bool {
     let y_out = -sigma * w.fy;
     let q = w.fz;
     let tan_angle = tan(w.contact_angle);
-    return w.contact_angle > 0.8 && q > 0.0
+    return w.contact_angle > FLANGE_ANGLE && q > 0.0
         && y_out / q > (tan_angle - mu) / (1.0 + mu * tan_angle);
 }
 
@@ -95,8 +98,17 @@ fn stop_reason(c: CaseParams, x: ptr<function, State>, s: f32,
             return REASON_YAW_LIMIT;
         }
     }
-    var climbing = false;
+    // Nadal's check needs the contact forces: only on a flanging wheel, whose contact angle
+    // the table gives without them.
+    var flanging = false;
     for (var i = 0u; i < 2u; i++) {
+        let w = 5u + 5u * i;
+        let sample = table_sample((*x)[w + 1u] - (*x)[15u + i], (*x)[w + 4u]);
+        flanging = flanging || sample.wheels[0].contact_angle > FLANGE_ANGLE
+            || sample.wheels[1].contact_angle > FLANGE_ANGLE;
+    }
+    var climbing = false;
+    for (var i = 0u; i < 2u && flanging; i++) {
         let contact = wheelset_contact(c.model, i, x);
         climbing = climbing || wheel_climbs(contact.wheels[0], 1.0, c.model.friction)
             || wheel_climbs(contact.wheels[1], -1.0, c.model.friction);

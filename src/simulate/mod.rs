@@ -258,6 +258,9 @@ fn check_case(case: &RunCase) -> Result<(), InputError> {
     Ok(())
 }
 
+/// Contact angle beyond which a wheel counts as flanging for Nadal's criterion [rad].
+const FLANGE_ANGLE_RAD: f64 = 0.8;
+
 /// Flange-climb indicator: Nadal's limit on Y/Q exceeded for this distance [m].
 const CLIMB_DISTANCE_M: f64 = 2.0;
 
@@ -372,23 +375,36 @@ impl StopCriteria {
         if x.iter().any(|v| !v.is_finite()) {
             return Some(UnboundedReason::NonFinite);
         }
-        let report = model.contact_report(x);
+        let mut flanging = false;
         for i in 0..2 {
-            if report.y_rel[i].as_f64().abs() > self.y_limit {
+            let (y_rel, yaw) = (
+                x[wheelset(i) + WS_Y] - x[track_lateral(i)],
+                x[wheelset(i) + WS_YAW],
+            );
+            if y_rel.as_f64().abs() > self.y_limit {
                 return Some(UnboundedReason::TableRangeExceeded);
             }
-            if x[wheelset(i) + WS_YAW].as_f64().abs() > self.yaw_limit {
+            if yaw.as_f64().abs() > self.yaw_limit {
                 return Some(UnboundedReason::YawLimit);
             }
+            let sample = model.table.sample(y_rel, yaw);
+            flanging |= sample
+                .wheels
+                .iter()
+                .any(|e| e.contact_angle.as_f64() > FLANGE_ANGLE_RAD);
         }
+        // Nadal's check needs the contact forces (four FASTSIM calls): only on a flanging
+        // wheel, whose contact angle the table gives without them.
         let mu = model.params.friction.as_f64();
-        let climbing = report.wheels.iter().flatten().enumerate().any(|(k, w)| {
+        let report = flanging.then(|| model.contact_report(x));
+        let wheels = report.iter().flat_map(|r| r.wheels.iter().flatten());
+        let climbing = wheels.enumerate().any(|(k, w)| {
             let sigma = if k % 2 == 0 { 1.0 } else { -1.0 };
             let (angle, q) = (w.contact_angle.as_f64(), w.force[2].as_f64());
             // Nadal: the rail's lateral force on the flanging wheel, towards the track centre.
             let y_out = -sigma * w.force[1].as_f64();
             let tan = angle.tan();
-            angle > 0.8 && q > 0.0 && y_out / q > (tan - mu) / (1.0 + mu * tan)
+            angle > FLANGE_ANGLE_RAD && q > 0.0 && y_out / q > (tan - mu) / (1.0 + mu * tan)
         });
         match (climbing, self.climbing_since) {
             (true, None) => self.climbing_since = Some(s),
