@@ -90,12 +90,35 @@ struct Probe {
     dgap_droll: f64,
 }
 
-/// The pose of the wheelset relative to the track.
+/// The pose of the wheelset relative to the track, with the sines, cosines and tangent every
+/// probe of a scan needs (computed once per pose, not once per probe).
 #[derive(Debug, Clone, Copy)]
 struct Pose {
     y: f64,
     yaw: f64,
     roll: f64,
+    sin_roll: f64,
+    cos_roll: f64,
+    tan_roll: f64,
+    sin_yaw: f64,
+    cos_yaw: f64,
+}
+
+impl Pose {
+    fn new(y: f64, yaw: f64, roll: f64) -> Pose {
+        let (sin_roll, cos_roll) = roll.sin_cos();
+        let (sin_yaw, cos_yaw) = yaw.sin_cos();
+        Pose {
+            y,
+            yaw,
+            roll,
+            sin_roll,
+            cos_roll,
+            tan_roll: roll.tan(),
+            sin_yaw,
+            cos_yaw,
+        }
+    }
 }
 
 fn probe(
@@ -109,9 +132,10 @@ fn probe(
     let (w, dw) = wheel.curve.eval(s);
     let r = wheel.r0 - w;
     let eta = sigma * (wheel.offset + s);
-    let (sf, cf) = pose.roll.sin_cos();
-    let (sp, cp) = pose.yaw.sin_cos();
-    let slope = (sigma * dw.atan() + pose.roll).tan();
+    let (sf, cf, sp, cp) = (pose.sin_roll, pose.cos_roll, pose.sin_yaw, pose.cos_yaw);
+    // tan(atan(sigma dw) + roll) by the addition formula (|dw tan roll| << 1 on a profile).
+    let t = sigma * dw;
+    let slope = (t + pose.tan_roll) / (1.0 - t * pose.tan_roll);
     let tan_theta = slope * sp / (cf + slope * sf * cp);
     let cos_theta = 1.0 / (1.0 + tan_theta * tan_theta).sqrt();
     let sin_theta = tan_theta * cos_theta;
@@ -212,11 +236,7 @@ impl ContactPair {
         roll_guess: f64,
     ) -> Result<ContactSolution, GeometryError> {
         if self.layout.roll == RollModel::Neglected {
-            let pose = Pose {
-                y: y_rel,
-                yaw,
-                roll: 0.0,
-            };
+            let pose = Pose::new(y_rel, yaw, 0.0);
             let left = self.contact_probe(WheelSide::Left, pose)?;
             let right = self.contact_probe(WheelSide::Right, pose)?;
             return Ok(self.solution(pose, &left, &right));
@@ -224,11 +244,7 @@ impl ContactPair {
         let (mut lo, mut hi) = (-0.1, 0.1);
         let mut roll = roll_guess.clamp(lo, hi);
         for _ in 0..80 {
-            let pose = Pose {
-                y: y_rel,
-                yaw,
-                roll,
-            };
+            let pose = Pose::new(y_rel, yaw, roll);
             let left = self.contact_probe(WheelSide::Left, pose)?;
             let right = self.contact_probe(WheelSide::Right, pose)?;
             let f = left.0.gap - right.0.gap;
