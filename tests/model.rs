@@ -303,6 +303,21 @@ fn step_halving_and_dormand_prince_agree() {
     );
 }
 
+/// R = 300 m at 50 m/s with 0.16 m cant (3.3 m/s² uncompensated): no quasi-static curving
+/// position exists, so the run starts from the centred static position, says so, and the
+/// dynamics decide (here: the wheelset runs into flange contact and stays bounded or stops
+/// with a reason) instead of the case failing.
+#[test]
+fn run_without_stationary_solution_starts_centred_and_says_so() {
+    let sim = hsfv1();
+    let track = Track::new(300.0, Turn::Right, CantRule::default()).unwrap();
+    let result = sim.run(&case(track, 50.0, 0.0, 100.0), None).unwrap();
+    let note = result.note.expect("a note on the start");
+    assert!(note.contains("centred static position"), "{note}");
+    let c = result.classification;
+    assert!(c.y_max_m.is_finite() && c.y_min_m.is_finite(), "{c:?}");
+}
+
 #[test]
 fn impossible_cases_are_rejected() {
     let sim = hsfv1();

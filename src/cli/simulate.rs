@@ -80,6 +80,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     };
     let wants_series = args.output.is_some() || args.plot.is_some();
     let result = sim.run(&case, wants_series.then_some(SERIES_SPACING_M))?;
+    if let Some(note) = &result.note {
+        eprintln!("note: {note}");
+    }
     let stationary_y = result.stationary_state[wheelset(0) + WS_Y];
     if args.json {
         println!("{}", summary_json(&result.classification, stationary_y));

@@ -14,7 +14,7 @@ use crate::error::InputError;
 use std::path::Path;
 
 /// Every column, in order: `case`, the key columns, then the results.
-pub const COLUMNS: [&str; 22] = [
+pub const COLUMNS: [&str; 23] = [
     "case",
     KEY_COLUMNS[0],
     KEY_COLUMNS[1],
@@ -37,6 +37,7 @@ pub const COLUMNS: [&str; 22] = [
     "period_peaks",
     "settled_m",
     "failure",
+    "note",
 ];
 
 /// Index of the first result column (after `case` and the key).
@@ -76,6 +77,7 @@ fn result_fields(s: &Summary) -> Vec<String> {
         s.period_peaks.map(|p| p.to_string()).unwrap_or_default(),
         opt(s.settled_m),
         s.failure.as_deref().map(one_line).unwrap_or_default(),
+        s.note.as_deref().map(one_line).unwrap_or_default(),
     ]
 }
 
@@ -317,6 +319,7 @@ impl RowText {
             unbounded,
             settled_m: number(11)?,
             failure: Some(r[12].clone()).filter(|f| !f.is_empty()),
+            note: Some(r[13].clone()).filter(|f| !f.is_empty()),
             cant_m: number(0)?,
             y_max_m: number(4)?,
             y_min_m: number(5)?,

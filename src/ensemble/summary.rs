@@ -44,6 +44,10 @@ pub struct Summary {
     pub settled_m: Option<f64>,
     /// Why the case failed (status `failed`), one line.
     pub failure: Option<String>,
+    /// What a user should know about a run that did not fail (e.g. it started from the
+    /// centred position because no stationary solution was found), one line.
+    #[serde(default)]
+    pub note: Option<String>,
     /// The cant H the simulator resolved from the case's rule [m].
     pub cant_m: Option<f64>,
     pub y_max_m: Option<f64>,
@@ -73,6 +77,7 @@ impl Summary {
             unbounded: c.unbounded,
             settled_m: c.settled_m.and_then(finite),
             failure: None,
+            note: None,
             cant_m: cant_m.filter(|x| x.is_finite()),
             y_max_m: finite(c.y_max_m),
             y_min_m: finite(c.y_min_m),
@@ -97,6 +102,7 @@ impl Summary {
             unbounded: None,
             settled_m: None,
             failure: Some(line.trim().to_string()),
+            note: None,
             cant_m: None,
             y_max_m: None,
             y_min_m: None,

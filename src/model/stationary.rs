@@ -37,6 +37,14 @@ fn static_guess(model: &Model<f64>) -> Vec<f64> {
     q
 }
 
+/// The full state at the static sag (velocities zero, wheelsets centred): where the
+/// stationary iteration starts, and where a run starts when no stationary solution is found.
+pub fn static_state(model: &Model<f64>) -> Vec<f64> {
+    let mut x = vec![0.0; N_STATE];
+    x[..N_DOF].copy_from_slice(&static_guess(model));
+    x
+}
+
 /// Accelerations at positions `q` with all velocities zero.
 fn accelerations(model: &Model<f64>, q: &[f64]) -> Vec<f64> {
     let mut x = vec![0.0; N_STATE];

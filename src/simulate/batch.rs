@@ -7,16 +7,20 @@ use super::*;
 impl crate::ensemble::Simulator for Simulation {
     fn simulate(&self, case: &crate::ensemble::Case) -> crate::ensemble::Summary {
         use crate::ensemble::Summary;
-        let run = |p: Prepared| -> Result<(RunResult, f64), RunError> {
-            Ok((
-                self.run_from(&p.run_case, &p.track, &p.stationary, p.x0, None)?,
-                p.track.cant_m,
-            ))
+        let run = |p: Prepared| -> Result<Summary, RunError> {
+            let result = self.run_from(&p.run_case, &p.track, &p.stationary, p.x0, None)?;
+            let summary = Summary::classified(
+                &result.classification,
+                Some(p.track.cant_m),
+                Some(result.final_state),
+            );
+            Ok(Summary {
+                note: p.note,
+                ..summary
+            })
         };
         match self.prepare(case, Precision::F64).and_then(run) {
-            Ok((result, cant)) => {
-                Summary::classified(&result.classification, Some(cant), Some(result.final_state))
-            }
+            Ok(summary) => summary,
             Err(err) => Summary::failed(err.to_string()),
         }
     }
@@ -27,13 +31,17 @@ impl crate::ensemble::Simulator for Simulation {
 }
 
 /// A batch case made ready to integrate: the run, its track quantities, the stationary
-/// state and the initial state.
+/// state and the initial state. Where the stationary iteration fails (no quasi-static
+/// curving position, e.g. a large cant deficiency in a tight curve, or a non-smooth
+/// contact the iteration cannot settle on), the run starts from the centred static
+/// position instead and the dynamics decide; `note` says so.
 #[derive(Debug, Clone)]
 pub struct Prepared {
     pub run_case: RunCase,
     pub track: TrackCase,
     pub stationary: Vec<f64>,
     pub x0: Vec<f64>,
+    pub note: Option<String>,
 }
 
 impl Simulation {
@@ -61,7 +69,7 @@ impl Simulation {
             early_stop: true,
         };
         let track = self.track_case(&run_case.track, case.v_mps)?;
-        let stationary = stationary_state(&self.model(&track))?;
+        let (stationary, note) = start_state(&self.model(&track));
         let x0 = match &case.initial_state {
             Some(x) if x.len() == N_STATE => x.clone(),
             _ => self.disturbed(&stationary, &run_case),
@@ -72,6 +80,7 @@ impl Simulation {
             track,
             stationary,
             x0,
+            note,
         })
     }
 }

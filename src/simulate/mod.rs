@@ -79,6 +79,8 @@ pub struct RunResult {
     /// Stationary state the run started from (before the disturbance).
     pub stationary_state: Vec<f64>,
     pub series: Option<Series>,
+    /// Set when the run did not start from a stationary solution (see [`start_state`]).
+    pub note: Option<String>,
 }
 
 /// Why a run could not start.
@@ -174,15 +176,15 @@ impl Simulation {
     ) -> Result<RunResult, RunError> {
         check_case(case)?;
         let track = self.track_case(&case.track, case.speed_mps)?;
-        let model = self.model(&track);
-        let stationary = stationary_state(&model)?;
-        self.run_from(
+        let (stationary, note) = start_state(&self.model(&track));
+        let result = self.run_from(
             case,
             &track,
             &stationary,
             self.disturbed(&stationary, case),
             series_spacing_m,
-        )
+        )?;
+        Ok(RunResult { note, ..result })
     }
 
     /// Runs `case` from the given initial state (continuation uses a previous final state).
@@ -229,6 +231,20 @@ impl Simulation {
             x[w + WS_ROLL] += after.roll - before.roll;
         }
         x
+    }
+}
+
+/// Where a run starts before its disturbance: the stationary solution, or, where the
+/// stationary iteration fails (no quasi-static curving position, e.g. a large cant
+/// deficiency in a tight curve, or a non-smooth contact it cannot settle on), the centred
+/// static position, with a note saying why; the dynamics then decide.
+pub fn start_state(model: &Model<f64>) -> (Vec<f64>, Option<String>) {
+    match stationary_state(model) {
+        Ok(x) => (x, None),
+        Err(err) => (
+            crate::model::stationary::static_state(model),
+            Some(format!("{err}: started from the centred static position")),
+        ),
     }
 }
 
@@ -345,6 +361,7 @@ fn integrate<R: Real>(
         final_state: x.iter().map(|v| v.as_f64()).collect(),
         stationary_state: Vec::new(),
         series,
+        note: None,
     }
 }
 

@@ -64,13 +64,14 @@ pub const SOFTWARE_MAX_STEPS_PER_DISPATCH: u32 = 16;
 const MAX_STEPS: u64 = 1 << 24;
 
 /// One case made ready for the GPU, with what its summary needs.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Ready {
     index: usize,
     case: GpuCase,
     state: GpuState,
     cant_m: f64,
     speed_mps: f64,
+    note: Option<String>,
 }
 
 /// The GPU backend: a device, the compiled batch pipeline, the contact table on the device
@@ -176,6 +177,7 @@ impl GpuBackend {
             state: GpuState::start(&prepared.x0),
             cant_m: prepared.track.cant_m,
             speed_mps: run.speed_mps,
+            note: prepared.note.clone(),
         })
     }
 
@@ -274,7 +276,10 @@ fn summary(ready: &Ready, state: &GpuState, tracker: &GpuTracker) -> Summary {
     let settle = tracker.settle.to_detector(&ready.case.settle);
     let classification = classify_run(&record, &settle, &Tolerances::default(), ready.speed_mps);
     let final_state = state.x.iter().map(|&v| v as f64).collect();
-    Summary::classified(&classification, Some(ready.cant_m), Some(final_state))
+    Summary {
+        note: ready.note.clone(),
+        ..Summary::classified(&classification, Some(ready.cant_m), Some(final_state))
+    }
 }
 
 impl Backend for GpuBackend {
