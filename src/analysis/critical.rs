@@ -1,6 +1,7 @@
 //! Critical speeds of one radius from a speed sweep: the non-linear critical speed v_n (the
 //! lowest speed with a sustained limit cycle), v_s (the lowest speed at or above v_n where the
-//! motion is unbounded or loses periodicity), and the untypical solutions a curved-track study
+//! motion is unbounded or loses periodicity; where nothing hunts, e.g. a tight curve whose
+//! wheelsets run into flange climb, the lowest such speed of the sweep), and the untypical solutions a curved-track study
 //! watches for.
 
 use super::RunClass;
@@ -54,11 +55,12 @@ pub fn critical_speeds(points: &[SweepPoint], straight_v_n: Option<f64>) -> Crit
         flags: micro_cycles,
         ..CriticalSpeeds::default()
     };
-    let Some(v_n) = v_n else { return out };
+    let from = v_n.unwrap_or(f64::NEG_INFINITY);
     out.v_s_mps = sorted
         .iter()
-        .find(|p| p.v_mps >= v_n && (is(p, RunClass::Unbounded) || is(p, RunClass::Irregular)))
+        .find(|p| p.v_mps >= from && (is(p, RunClass::Unbounded) || is(p, RunClass::Irregular)))
         .map(|p| p.v_mps);
+    let Some(v_n) = v_n else { return out };
     if let Some(vs) = straight_v_n {
         for p in sorted.iter().filter(|p| p.v_mps < vs && hunting(p)) {
             out.flags
@@ -154,5 +156,11 @@ mod tests {
         );
         assert_eq!(tiny.v_n_mps, Some(31.0));
         assert_eq!(tiny.flags, vec!["micro_cycle@30".to_string()]);
+        // No hunting, but the motion becomes unbounded: v_s without v_n.
+        let derails = critical_speeds(
+            &[point(40.0, Stationary, 0.0), point(42.0, Unbounded, 0.0)],
+            None,
+        );
+        assert_eq!((derails.v_n_mps, derails.v_s_mps), (None, Some(42.0)));
     }
 }
