@@ -4,6 +4,7 @@
 
 use crate::ensemble::gpu::{AdapterSelector, GpuBackend, GpuOptions};
 use crate::ensemble::{Backend, CpuBackend, Fallback, RunOptions, Shard, Simulator};
+use crate::simulate::Precision;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
@@ -30,6 +31,10 @@ pub struct EngineArgs {
     /// (default: the best, discrete before integrated before software).
     #[arg(long, value_name = "NAME|INDEX")]
     pub adapter: Option<String>,
+    /// Precision of the CPU backend's runs: f64 (the reference) or f32 (the GPU's twin,
+    /// ~1.6x faster); the GPU always runs f32.
+    #[arg(long, value_enum, default_value_t = Precision::F64)]
+    pub precision: Precision,
     /// CPU worker threads (0 = one per core).
     #[arg(long, default_value_t = 0, value_name = "N")]
     pub threads: usize,
@@ -51,6 +56,7 @@ impl Default for EngineArgs {
         EngineArgs {
             backend: BackendChoice::Auto,
             adapter: None,
+            precision: Precision::F64,
             threads: 0,
             resume: false,
             shard: None,
@@ -87,8 +93,9 @@ impl EngineArgs {
     /// CPU, saying which on stderr, and the CPU for whatever is left after a device error.
     pub fn backend<'a, S: Simulator + 'a>(
         &self,
-        simulator: S,
+        mut simulator: S,
     ) -> anyhow::Result<Box<dyn Backend + 'a>> {
+        simulator.set_precision(self.precision);
         match self.backend {
             BackendChoice::Cpu => Ok(Box::new(CpuBackend::new(simulator, self.threads))),
             BackendChoice::Gpu => {

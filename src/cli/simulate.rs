@@ -7,16 +7,9 @@ use crate::error::InputError;
 use crate::model::{rail_vertical, track_lateral, wheelset, N_DOF, WS_Y, WS_YAW};
 use crate::report::{svg, Panel, Series as PlotSeries, Style};
 use crate::simulate::{Precision, RunCase, Series, StepSize};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
-
-/// Float type of the run.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum PrecisionArg {
-    F64,
-    F32,
-}
 
 /// Simulate one run at constant speed and print its classification and metrics.
 #[derive(Debug, Args)]
@@ -41,7 +34,7 @@ pub struct SimulateArgs {
     pub dt: StepSize,
     /// f64 (reference) or f32 (the GPU's precision).
     #[arg(long, value_enum, default_value = "f64")]
-    pub precision: PrecisionArg,
+    pub precision: Precision,
     #[command(flatten)]
     pub setup: SetupArgs,
     /// Write the decimated series (every 0.1 m) to this CSV file.
@@ -72,10 +65,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         yaw0_rad: args.yaw0,
         distance_m: args.distance,
         dt_s: sim.step_rule(args.dt).dt_at(args.v),
-        precision: match args.precision {
-            PrecisionArg::F64 => Precision::F64,
-            PrecisionArg::F32 => Precision::F32,
-        },
+        precision: args.precision,
         early_stop: !args.no_early_stop,
     };
     let wants_series = args.output.is_some() || args.plot.is_some();

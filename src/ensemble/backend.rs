@@ -18,6 +18,9 @@ pub trait Simulator: Sync {
     fn simulation(&self) -> Option<&crate::simulate::Simulation> {
         None
     }
+
+    /// Asks for runs in `precision` (simulators with one precision ignore it).
+    fn set_precision(&mut self, _precision: crate::simulate::Precision) {}
 }
 
 /// Receives each finished case: its index in the slice given to [`Backend::run`] and its

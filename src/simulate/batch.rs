@@ -19,7 +19,7 @@ impl crate::ensemble::Simulator for Simulation {
                 ..summary
             })
         };
-        match self.prepare(case, Precision::F64).and_then(run) {
+        match self.prepare(case, self.batch_precision).and_then(run) {
             Ok(summary) => summary,
             Err(err) => Summary::failed(err.to_string()),
         }
@@ -27,6 +27,10 @@ impl crate::ensemble::Simulator for Simulation {
 
     fn simulation(&self) -> Option<&Simulation> {
         Some(self)
+    }
+
+    fn set_precision(&mut self, precision: Precision) {
+        self.batch_precision = precision;
     }
 }
 

@@ -26,10 +26,11 @@ pub use batch::Prepared;
 pub use ramp::{ramp_critical_speed, RampCase, RampPoint, RAMP_WINDOW_M};
 pub use step::{StepRule, StepSize, AUTO_STEP_FACTOR, DT_RANGE_S, MAX_AUTO_DT_S};
 
-/// Float type a run integrates in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Float type a run integrates in (`--precision f64|f32`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum Precision {
     /// f64: the physics reference.
+    #[default]
     F64,
     /// f32: the CPU twin of the GPU kernel.
     F32,
@@ -99,6 +100,8 @@ pub struct Simulation {
     pub table: ModelTable<f64>,
     pub table_f32: ModelTable<f32>,
     pub pair_name: String,
+    /// Precision of the runs the batch engine asks for (the CPU backend; the GPU runs f32).
+    pub batch_precision: Precision,
 }
 
 impl Simulation {
@@ -115,6 +118,7 @@ impl Simulation {
             table,
             pair_name: format!("{} on {}", pair.wheel_name, pair.rail_name),
             vehicle,
+            batch_precision: Precision::F64,
         })
     }
 

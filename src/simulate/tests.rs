@@ -72,3 +72,32 @@ fn plan_settles_only_with_early_stop() {
     assert!((window_m - 100.0).abs() <= 0.5 * spacing, "{window_m}");
     assert_eq!(off.settle.window_samples, 0);
 }
+
+/// `--precision f32` on the CPU backend: the batch runs the f32 twin (the GPU's arithmetic),
+/// not the f64 reference.
+#[test]
+fn batch_precision_selects_the_f32_twin() {
+    use crate::ensemble::{Case, Simulator};
+    let case = Case {
+        v_mps: 40.0,
+        radius_m: f64::INFINITY,
+        turn: crate::track::Turn::Right,
+        cant: crate::track::CantRule::default(),
+        y0_m: 3e-3,
+        yaw0_rad: 0.0,
+        distance_m: 30.0,
+        dt_s: 5e-4,
+        initial_state: None,
+    };
+    let mut sim = hsfv1().clone();
+    let f64_summary = sim.simulate(&case);
+    sim.set_precision(Precision::F32);
+    let f32_summary = sim.simulate(&case);
+    let p = sim.prepare(&case, Precision::F32).unwrap();
+    let twin = sim
+        .run_from(&p.run_case, &p.track, &p.stationary, p.x0, None)
+        .unwrap()
+        .classification;
+    assert_eq!(f32_summary.y_max_m, Some(twin.y_max_m));
+    assert_ne!(f32_summary.y_max_m, f64_summary.y_max_m);
+}
