@@ -220,6 +220,18 @@ mod batch {
         ]
     }
 
+    /// The first `n` cases of [`mixed_batch`], 30 m each (chunking and fallback tests).
+    pub(super) fn short_mixed_batch(n: usize) -> Vec<Case> {
+        mixed_batch()
+            .into_iter()
+            .take(n)
+            .map(|c| Case {
+                distance_m: 30.0,
+                ..c
+            })
+            .collect()
+    }
+
     pub(super) fn run(backend: &dyn Backend, cases: &[Case]) -> Vec<Summary> {
         let mut out: Vec<Option<Summary>> = vec![None; cases.len()];
         backend
@@ -312,14 +324,7 @@ mod batch {
         if gpu().is_none() {
             return;
         }
-        let cases: Vec<Case> = mixed_batch()
-            .into_iter()
-            .take(3)
-            .map(|c| Case {
-                distance_m: 30.0,
-                ..c
-            })
-            .collect();
+        let cases = short_mixed_batch(3);
         let options = GpuOptions {
             max_chunk_cases: 2,
             ..GpuOptions::default()
@@ -401,14 +406,7 @@ mod early_exit_and_fallback {
             return;
         }
         let sim = hsfv1();
-        let cases: Vec<Case> = super::batch::mixed_batch()
-            .into_iter()
-            .take(5)
-            .map(|c| Case {
-                distance_m: 30.0,
-                ..c
-            })
-            .collect();
+        let cases = super::batch::short_mixed_batch(5);
         let options = GpuOptions {
             max_chunk_cases: 2,
             inject_device_error_in_chunk: Some(2),
