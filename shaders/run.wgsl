@@ -6,7 +6,9 @@
 // exceeded for 2 m), then the settle test. A finished, stopped or settled case returns at
 // once in later dispatches; a case still running at the end of a dispatch adds one to
 // `running`, which the host zeroes before a submission's last dispatch and reads back after
-// it: zero means the whole chunk is done. A diverging case only ever writes its own slots.
+// it: zero means the whole chunk is done. A case with a series (`series_every` > 0) writes
+// a sample of its leading wheelset every `series_every` steps into its own slot range of
+// `series`. A diverging case only ever writes its own slots.
 // Uses rk4.wgsl and peaks.wgsl.
 // Host wrapper: src/ensemble/gpu/run.rs (`GpuCase`, `GpuState`, `GpuControl`).
 
@@ -38,6 +40,11 @@ struct CaseParams {
     y_limit: f32,
     yaw_limit: f32,
     settle: SettleCriterion,
+    // Steps between series samples (0: no series), first slot and slots in `series`.
+    series_every: u32,
+    series_base: u32,
+    series_slots: u32,
+    _pad: u32,
 }
 
 struct CaseState {
@@ -46,8 +53,16 @@ struct CaseState {
     status: u32,
     climbing: u32,
     climbing_since: f32,
-    _pad0: u32,
+    series_len: u32,
     _pad1: u32,
+}
+
+// One series sample: the step and y_lw, dy_lw/dt, yaw_lw, y_tw, yaw_tw, and the track's
+// lateral displacements under both wheelsets (`SERIES_STATE_INDICES` in
+// src/ensemble/series.rs).
+struct SeriesSample {
+    step: u32,
+    values: array<f32, 7>,
 }
 
 struct Control {
@@ -64,6 +79,22 @@ struct Control {
 @group(0) @binding(5) var<uniform> control: Control;
 // Cases still running at the end of the dispatches since the host last zeroed it.
 @group(0) @binding(8) var<storage, read_write> running: atomic<u32>;
+// The series of the chunk's chosen cases (one sample, never written, when none is chosen).
+@group(0) @binding(9) var<storage, read_write> series: array<SeriesSample>;
+
+// Records the series sample of `step` (the CPU `integrate` records it after the stop checks
+// and before the step); a full slot range is never overrun.
+fn record_series(c: CaseParams, st: ptr<function, CaseState>, step: u32,
+                 x: ptr<function, State>) {
+    if (c.series_every == 0u || step % c.series_every != 0u
+        || (*st).series_len >= c.series_slots) {
+        return;
+    }
+    let values = array<f32, 7>((*x)[6], (*x)[27], (*x)[9], (*x)[11], (*x)[14], (*x)[15],
+                               (*x)[16]);
+    series[c.series_base + (*st).series_len] = SeriesSample(step, values);
+    (*st).series_len = (*st).series_len + 1u;
+}
 
 fn state_is_finite(x: ptr<function, State>) -> bool {
     var finite = true;
@@ -157,6 +188,7 @@ fn run_cases(@builtin(global_invocation_id) gid: vec3<u32>) {
                 break;
             }
         }
+        record_series(c, &st, step, &x);
         if (step >= c.total_steps) {
             st.status = STATUS_FINISHED;
             break;

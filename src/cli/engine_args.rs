@@ -3,7 +3,7 @@
 //! [`EngineArgs`] into a command's args and build the backend and run options from it.
 
 use crate::ensemble::gpu::{AdapterSelector, GpuBackend, GpuOptions};
-use crate::ensemble::{Backend, CpuBackend, Fallback, RunOptions, Shard, Simulator};
+use crate::ensemble::{Backend, CpuBackend, Fallback, RunOptions, SeriesRequest, Shard, Simulator};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
@@ -44,6 +44,15 @@ pub struct EngineArgs {
     /// Output folder (created if missing).
     #[arg(short = 'o', long = "output", value_name = "DIR", default_value = ".")]
     pub output: PathBuf,
+    /// Grid cases (the `case` column of the results CSV) whose decimated series (leading
+    /// and trailing wheelset, track) go to series/case-N.csv, with y_lw against distance in
+    /// series/case-N.svg.
+    #[arg(long, value_name = "N,...", value_delimiter = ',')]
+    pub series_case: Vec<usize>,
+    /// Distance between the samples of --series-case series [m] (decimated more beyond
+    /// 8192 samples).
+    #[arg(long, value_name = "M", default_value_t = 0.5)]
+    pub series_spacing: f64,
 }
 
 impl Default for EngineArgs {
@@ -55,6 +64,8 @@ impl Default for EngineArgs {
             resume: false,
             shard: None,
             output: PathBuf::from("."),
+            series_case: Vec::new(),
+            series_spacing: 0.5,
         }
     }
 }
@@ -78,7 +89,13 @@ impl EngineArgs {
             resume: self.resume,
             progress: true,
             label: label.to_string(),
+            series: self.series_request(),
         }
+    }
+
+    /// The series `--series-case` and `--series-spacing` ask for.
+    pub fn series_request(&self) -> SeriesRequest {
+        SeriesRequest::new(self.series_case.clone(), self.series_spacing)
     }
 
     /// The backend chosen by `--backend` for `simulator`: `cpu` a rayon pool; `gpu` the GPU
@@ -183,8 +200,14 @@ mod tests {
             "3/8",
             "-o",
             "out",
+            "--series-case",
+            "4,7",
+            "--series-spacing",
+            "0.25",
         ])
         .unwrap();
+        assert_eq!(e.run_options("map").series.cases, vec![4, 7]);
+        assert_eq!(e.series_request().spacing_m, 0.25);
         assert_eq!(e.shard(), Shard::new(3, 8).unwrap());
         assert!(e.resume && e.threads == 2 && e.backend == BackendChoice::Cpu);
         assert_eq!(

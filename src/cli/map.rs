@@ -83,6 +83,7 @@ fn sweep(radii: &[f64], track: &TrackArgs, args: &SweepArgs, name: &str) -> anyh
         simulation.step_rule(args.dt),
     );
     let cases = grid.cases()?;
+    super::series::check(&args.engine, &cases)?;
     std::fs::create_dir_all(&args.engine.output)
         .map_err(|e| InputError::io(&args.engine.output, e))?;
     let backend = args.engine.backend(simulation)?;
@@ -95,6 +96,7 @@ fn sweep(radii: &[f64], track: &TrackArgs, args: &SweepArgs, name: &str) -> anyh
         &args.engine.run_options(name),
     )?;
     eprintln!("wrote {}", output.display());
+    super::series::write(&args.engine, &cases, &results)?;
     if args.engine.shard.is_some() {
         eprintln!("sharded run: merge the shards with `railstab merge`, then evaluate");
         return Ok(());

@@ -11,6 +11,7 @@ pub mod map;
 pub mod merge;
 pub mod pair;
 pub mod ramp;
+pub mod series;
 pub mod setup;
 pub mod simulate;
 pub mod tables;

@@ -63,6 +63,7 @@ pub fn run(args: &ThresholdArgs) -> anyhow::Result<()> {
         simulation.step_rule(args.dt),
     );
     let cases = grid.cases()?;
+    super::series::check(&args.engine, &cases)?;
     std::fs::create_dir_all(&args.engine.output)
         .map_err(|e| InputError::io(&args.engine.output, e))?;
     let backend = args.engine.backend(simulation)?;
@@ -73,6 +74,7 @@ pub fn run(args: &ThresholdArgs) -> anyhow::Result<()> {
         &output,
         &args.engine.run_options("threshold"),
     )?;
+    super::series::write(&args.engine, &cases, &results)?;
     if args.engine.shard.is_some() {
         return Ok(());
     }

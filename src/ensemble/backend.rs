@@ -1,7 +1,9 @@
 //! Who runs a batch: the [`Simulator`] of one case, the [`Backend`] trait every batch runner
-//! implements (CPU here, GPU later), and [`CpuBackend`], a rayon pool over cases.
+//! implements (CPU here, GPU later), and [`CpuBackend`], a rayon pool over cases. Both
+//! traits can record the decimated series of chosen cases ([`SeriesRequest`]).
 
 use super::case::Case;
+use super::series::{SeriesRequest, SeriesSpec};
 use super::summary::Summary;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -12,6 +14,14 @@ use std::sync::mpsc;
 /// catch panics per case, so one bad case never stops a batch.
 pub trait Simulator: Sync {
     fn simulate(&self, case: &Case) -> Summary;
+
+    /// Like [`Self::simulate`], with the decimated series `series` asks for (when `Some`) in
+    /// [`Summary::series`]. Simulators that record no series (test doubles) keep this
+    /// default, which runs the case without one.
+    fn simulate_with_series(&self, case: &Case, series: Option<&SeriesSpec>) -> Summary {
+        let _ = series;
+        self.simulate(case)
+    }
 
     /// The physics setup behind this simulator, for backends that run the model themselves
     /// (the GPU backend); `None` for simulators that are not the vehicle model.
@@ -30,11 +40,38 @@ pub trait Backend {
     /// What runs the batch, for messages (`cpu (2 threads)`).
     fn name(&self) -> String;
     fn run(&self, cases: &[Case], on_done: &mut OnDone<'_>) -> anyhow::Result<()>;
+
+    /// Like [`Self::run`], and the cases `series` chooses (indices into `cases`) return their
+    /// decimated series in [`Summary::series`]. The default runs without series when no case
+    /// is chosen and is an error otherwise (a backend that records none).
+    fn run_with_series(
+        &self,
+        cases: &[Case],
+        series: &SeriesRequest,
+        on_done: &mut OnDone<'_>,
+    ) -> anyhow::Result<()> {
+        if series.is_empty() {
+            self.run(cases, on_done)
+        } else {
+            anyhow::bail!("backend {} cannot record series", self.name())
+        }
+    }
 }
 
 /// Runs `simulator` on one case, turning a panic into a failed summary.
 pub fn simulate_guarded<S: Simulator + ?Sized>(simulator: &S, case: &Case) -> Summary {
-    match catch_unwind(AssertUnwindSafe(|| simulator.simulate(case))) {
+    simulate_guarded_with_series(simulator, case, None)
+}
+
+/// [`simulate_guarded`] with the series `series` asks for.
+pub fn simulate_guarded_with_series<S: Simulator + ?Sized>(
+    simulator: &S,
+    case: &Case,
+    series: Option<&SeriesSpec>,
+) -> Summary {
+    match catch_unwind(AssertUnwindSafe(|| {
+        simulator.simulate_with_series(case, series)
+    })) {
         Ok(summary) => summary,
         Err(payload) => Summary::failed(format!("simulator panicked: {}", panic_text(&payload))),
     }
@@ -87,13 +124,23 @@ impl<S: Simulator> Backend for CpuBackend<S> {
     /// Workers send `(index, summary)` through a channel; the calling thread receives and
     /// calls `on_done`, so output writing stays single-threaded.
     fn run(&self, cases: &[Case], on_done: &mut OnDone<'_>) -> anyhow::Result<()> {
+        self.run_with_series(cases, &SeriesRequest::none(), on_done)
+    }
+
+    fn run_with_series(
+        &self,
+        cases: &[Case],
+        series: &SeriesRequest,
+        on_done: &mut OnDone<'_>,
+    ) -> anyhow::Result<()> {
+        series.validate()?;
         let pool = self.pool()?;
         let stop = AtomicBool::new(false);
         let (sender, receiver) = mpsc::channel::<(usize, Summary)>();
         std::thread::scope(|scope| {
             let stop = &stop;
             scope.spawn(move || {
-                pool.install(|| run_parallel(&self.simulator, cases, stop, sender));
+                pool.install(|| run_parallel(&self.simulator, cases, series, stop, sender));
             });
             let mut result = Ok(());
             for (index, summary) in receiver {
@@ -112,6 +159,7 @@ impl<S: Simulator> Backend for CpuBackend<S> {
 fn run_parallel<S: Simulator>(
     simulator: &S,
     cases: &[Case],
+    series: &SeriesRequest,
     stop: &AtomicBool,
     sender: mpsc::Sender<(usize, Summary)>,
 ) {
@@ -124,7 +172,8 @@ fn run_parallel<S: Simulator>(
             if stop.load(Ordering::Relaxed) {
                 return;
             }
-            let summary = simulate_guarded(simulator, case);
+            let spec = series.for_case(index);
+            let summary = simulate_guarded_with_series(simulator, case, spec.as_ref());
             // A closed channel means the receiver stopped: nothing left to report to.
             let _ = sender.send((index, summary));
         });

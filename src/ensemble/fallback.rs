@@ -6,6 +6,7 @@
 
 use super::backend::{Backend, OnDone};
 use super::case::Case;
+use super::series::SeriesRequest;
 
 /// A device error that stopped a batch, and the cases not reported when it happened.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -18,11 +19,13 @@ pub struct DeviceFailure {
 
 /// A backend on a device that can fail as a whole (a GPU).
 pub trait DeviceBackend: Backend {
-    /// Runs `cases` like [`Backend::run`], but stops at the first device error and returns
-    /// it with the cases it has not reported (`Ok(None)`: every case was reported).
+    /// Runs `cases` like [`Backend::run_with_series`], but stops at the first device error
+    /// and returns it with the cases it has not reported (`Ok(None)`: every case was
+    /// reported).
     fn run_until_device_error(
         &self,
         cases: &[Case],
+        series: &SeriesRequest,
         on_done: &mut OnDone<'_>,
     ) -> anyhow::Result<Option<DeviceFailure>>;
 }
@@ -59,7 +62,17 @@ impl Backend for Fallback<'_> {
     }
 
     fn run(&self, cases: &[Case], on_done: &mut OnDone<'_>) -> anyhow::Result<()> {
-        let Some(failure) = self.device.run_until_device_error(cases, on_done)? else {
+        self.run_with_series(cases, &SeriesRequest::none(), on_done)
+    }
+
+    /// The chosen cases the fallback runs record their series there.
+    fn run_with_series(
+        &self,
+        cases: &[Case],
+        series: &SeriesRequest,
+        on_done: &mut OnDone<'_>,
+    ) -> anyhow::Result<()> {
+        let Some(failure) = self.device.run_until_device_error(cases, series, on_done)? else {
             return Ok(());
         };
         (self.warn)(&format!(
@@ -73,9 +86,11 @@ impl Backend for Fallback<'_> {
             .iter()
             .map(|&i| cases[i].clone())
             .collect();
-        self.fallback.run(&rest, &mut |local, summary| {
-            on_done(failure.unreported[local], summary)
-        })
+        let rest_series = series.within(&failure.unreported);
+        self.fallback
+            .run_with_series(&rest, &rest_series, &mut |local, summary| {
+                on_done(failure.unreported[local], summary)
+            })
     }
 }
 
@@ -106,6 +121,7 @@ mod tests {
         fn run_until_device_error(
             &self,
             cases: &[Case],
+            _: &SeriesRequest,
             on_done: &mut OnDone<'_>,
         ) -> anyhow::Result<Option<DeviceFailure>> {
             let good = (self.chunk * self.good_chunks).min(cases.len());

@@ -4,6 +4,8 @@
 //! ([`output`]), resumes an interrupted run, runs one [`Shard`] of a grid for job arrays, and
 //! [`merge`] joins shard outputs into the file an unsharded run writes.
 //!
+//! Chosen cases can also return a decimated series ([`series`], [`SeriesRequest`]).
+//!
 //! None of this knows the physics: a [`Simulator`] turns one case into its summary.
 
 pub mod backend;
@@ -16,9 +18,12 @@ pub mod output;
 pub mod progress;
 pub mod range;
 pub mod run;
+pub mod series;
 pub mod summary;
 
-pub use backend::{simulate_guarded, Backend, CpuBackend, OnDone, Simulator};
+pub use backend::{
+    simulate_guarded, simulate_guarded_with_series, Backend, CpuBackend, OnDone, Simulator,
+};
 pub use case::{Case, CaseKey, KEY_COLUMNS};
 pub use fallback::{DeviceBackend, DeviceFailure, Fallback};
 pub use grid::{shard, CaseGrid, Shard};
@@ -26,4 +31,5 @@ pub use merge::{merge, MergeReport};
 pub use output::{finalize, ResultsFile, RowText, Tail, COLUMNS};
 pub use range::parse_range;
 pub use run::{run_batch, run_in_memory, BatchResults, RunOptions};
+pub use series::{CaseSeries, SeriesPlan, SeriesRequest, SeriesSample, SeriesSpec};
 pub use summary::{Status, Summary};

@@ -329,6 +329,7 @@ impl RowText {
             wavelength_m: number(9)?,
             period_peaks,
             final_state: None,
+            series: None,
         })
     }
 

@@ -8,6 +8,7 @@ use super::case::Case;
 use super::grid::Shard;
 use super::output::{self, ResultsFile, RowText, Tail};
 use super::progress::Progress;
+use super::series::SeriesRequest;
 use super::summary::{Status, Summary};
 use crate::error::InputError;
 use anyhow::Context;
@@ -27,6 +28,9 @@ pub struct RunOptions {
     pub progress: bool,
     /// Prefix of the progress bar (`map`).
     pub label: String,
+    /// Grid cases that return a decimated series with their summary (only when run now: a
+    /// resumed row has none).
+    pub series: SeriesRequest,
 }
 
 impl Default for RunOptions {
@@ -36,6 +40,7 @@ impl Default for RunOptions {
             resume: false,
             progress: true,
             label: String::new(),
+            series: SeriesRequest::none(),
         }
     }
 }
@@ -97,7 +102,8 @@ pub fn run_batch(
         previous.len(),
         options.progress,
     );
-    let fresh = run_streaming(backend, grid, &todo, output, &progress)?;
+    let series = options.series.within(&todo);
+    let fresh = run_streaming(backend, grid, &todo, &series, output, &progress)?;
     progress.finish();
     output::finalize(output)?;
     let name = output.display().to_string();
@@ -219,11 +225,12 @@ fn check_row_in_grid(
     Ok(())
 }
 
-/// Runs grid cases `todo`, appending each finished one to `output` (flushed per row).
+/// Runs grid cases `todo` (`series` indexes into `todo`), appending each finished one to `output` (flushed per row).
 fn run_streaming(
     backend: &dyn Backend,
     grid: &[Case],
     todo: &[usize],
+    series: &SeriesRequest,
     output: &Path,
     progress: &Progress,
 ) -> anyhow::Result<Vec<(usize, Summary)>> {
@@ -235,7 +242,7 @@ fn run_streaming(
     let mut results = Vec::with_capacity(todo.len());
     let mut reported = Reported::new(cases.len());
     backend
-        .run(&cases, &mut |local, summary| {
+        .run_with_series(&cases, series, &mut |local, summary| {
             reported.mark(local, backend)?;
             let index = todo[local];
             let line = output::row_line(index, &cases[local], &summary);

@@ -1,6 +1,7 @@
 //! The per-case result of a batch: the classification and metrics of the run, the resolved
 //! cant, and optionally the final state (for continuation). Deterministic: no wall time.
 
+use super::series::CaseSeries;
 use crate::analysis::{Classification, RunClass, Unbounded};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -62,6 +63,10 @@ pub struct Summary {
     /// written to CSV.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_state: Option<Vec<f64>>,
+    /// The decimated series, for the cases a [`crate::ensemble::SeriesRequest`] chose. Not
+    /// written to CSV.
+    #[serde(skip)]
+    pub series: Option<CaseSeries>,
 }
 
 impl Summary {
@@ -87,6 +92,7 @@ impl Summary {
             wavelength_m: c.wavelength_m.and_then(finite),
             period_peaks: c.period_peaks,
             final_state,
+            series: None,
         }
     }
 
@@ -112,6 +118,7 @@ impl Summary {
             wavelength_m: None,
             period_peaks: None,
             final_state: None,
+            series: None,
         }
     }
 

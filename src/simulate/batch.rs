@@ -1,25 +1,26 @@
 //! The batch engine's side of a run: an [`crate::ensemble::Case`] set up (track, stationary
-//! solution, initial state) and run to its [`crate::ensemble::Summary`].
+//! solution, initial state) and run to its [`crate::ensemble::Summary`], with the decimated
+//! series of a [`SeriesSpec`] when asked.
 
 use super::*;
+use crate::ensemble::{CaseSeries, SeriesPlan, SeriesSample, SeriesSpec, Summary};
 
 /// The batch engine's view of a run: a [`crate::ensemble::Case`] in, its summary out.
 impl crate::ensemble::Simulator for Simulation {
     fn simulate(&self, case: &crate::ensemble::Case) -> crate::ensemble::Summary {
+        self.simulate_with_series(case, None)
+    }
+
+    fn simulate_with_series(
+        &self,
+        case: &crate::ensemble::Case,
+        series: Option<&SeriesSpec>,
+    ) -> crate::ensemble::Summary {
         use crate::ensemble::Summary;
-        let run = |p: Prepared| -> Result<Summary, RunError> {
-            let result = self.run_from(&p.run_case, &p.track, &p.stationary, p.x0, None)?;
-            let summary = Summary::classified(
-                &result.classification,
-                Some(p.track.cant_m),
-                Some(result.final_state),
-            );
-            Ok(Summary {
-                note: p.note,
-                ..summary
-            })
-        };
-        match self.prepare(case, Precision::F64).and_then(run) {
+        match self
+            .prepare(case, Precision::F64)
+            .and_then(|p| self.run_prepared(p, series))
+        {
             Ok(summary) => summary,
             Err(err) => Summary::failed(err.to_string()),
         }
@@ -82,5 +83,47 @@ impl Simulation {
             x0,
             note,
         })
+    }
+}
+
+impl Simulation {
+    /// Runs a prepared batch case (in the precision it was prepared for) to its summary,
+    /// with the decimated series `series` asks for ([`SeriesPlan`]: every sample is a
+    /// whole number of steps from the start, within the capacity).
+    pub fn run_prepared(
+        &self,
+        p: Prepared,
+        series: Option<&SeriesSpec>,
+    ) -> Result<Summary, RunError> {
+        let run = &p.run_case;
+        let steps = StepPlan::of(run, &self.table_f32).steps;
+        let plan = series.map(|spec| SeriesPlan::of(spec, run.speed_mps * run.dt_s, steps));
+        let every = plan.map(|plan| plan.every);
+        let result = self.run_every(run, &p.track, &p.stationary, p.x0, every)?;
+        let summary = Summary::classified(
+            &result.classification,
+            Some(p.track.cant_m),
+            Some(result.final_state),
+        );
+        Ok(Summary {
+            note: p.note,
+            series: plan
+                .zip(result.series)
+                .map(|(plan, s)| case_series(&plan, &s)),
+            ..summary
+        })
+    }
+}
+
+/// The batch form of a run's series: the recorded quantities of each sampled state.
+fn case_series(plan: &SeriesPlan, series: &Series) -> CaseSeries {
+    CaseSeries {
+        samples: series
+            .distance_m
+            .iter()
+            .zip(&series.states)
+            .map(|(&d, x)| SeriesSample::of_state(d, x))
+            .collect(),
+        ..plan.series()
     }
 }

@@ -196,13 +196,27 @@ impl Simulation {
         x0: Vec<f64>,
         series_spacing_m: Option<f64>,
     ) -> Result<RunResult, RunError> {
+        let step_m = case.speed_mps * case.dt_s;
+        let every = series_spacing_m.map(|d| ((d / step_m).round() as u64).max(1));
+        self.run_every(case, track, stationary, x0, every)
+    }
+
+    /// [`Self::run_from`] with the series taken every `series_every` steps.
+    fn run_every(
+        &self,
+        case: &RunCase,
+        track: &TrackCase,
+        stationary: &[f64],
+        x0: Vec<f64>,
+        series_every: Option<u64>,
+    ) -> Result<RunResult, RunError> {
         check_case(case)?;
         let result = match case.precision {
-            Precision::F64 => integrate(&self.model(track), case, x0, series_spacing_m),
+            Precision::F64 => integrate(&self.model(track), case, x0, series_every),
             Precision::F32 => {
                 let model = self.model_in(track, &self.table_f32);
                 let x: Vec<f32> = x0.iter().map(|&v| v as f32).collect();
-                integrate(&model, case, x, series_spacing_m)
+                integrate(&model, case, x, series_every)
             }
         };
         Ok(RunResult {
@@ -317,21 +331,21 @@ impl StepPlan {
 
 /// Integrates one case in float type `R`, feeding the leading wheelset's lateral
 /// displacement into the peak record and the settle test, and stopping when the motion is
-/// unbounded or (with early stop) has settled.
+/// unbounded or (with early stop) has settled; with `series_every`, the state (and contact
+/// forces) every that many steps, at distance `step · dt · v`, after the stop checks.
 fn integrate<R: Real>(
     model: &Model<R>,
     case: &RunCase,
     mut x: Vec<R>,
-    series_spacing_m: Option<f64>,
+    series_every: Option<u64>,
 ) -> RunResult {
     let v = case.speed_mps;
     let plan = StepPlan::of(case, &model.table);
-    let series_every = series_spacing_m.map(|d| ((d / (v * case.dt_s)).round() as u64).max(1));
     let mut tracker = PeakTracker::<R>::new(R::of(plan.tail_start_m));
     let mut settle = SettleDetector::<R>::new(&plan.settle);
     let mut stops = StopCriteria::of(&plan);
     let mut rk4 = Rk4::<R>::new(N_STATE);
-    let mut series = series_spacing_m.map(|_| Series::default());
+    let mut series = series_every.map(|_| Series::default());
     let dt = R::of(case.dt_s);
     for step in 0..=plan.steps {
         let s = step as f64 * case.dt_s * v;

@@ -24,6 +24,7 @@ pub fn options(shard: Shard, resume: bool) -> RunOptions {
         resume,
         progress: false,
         label: "test".into(),
+        ..RunOptions::default()
     }
 }
 

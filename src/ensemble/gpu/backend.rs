@@ -2,18 +2,24 @@
 //! (track, stationary solution, initial state: [`Simulation::prepare`]), split into chunks
 //! that fit the device's buffer limits, run by `run.wgsl` (one invocation per case), and
 //! each case's peak record comes back and is classified on the CPU exactly as the CPU f32
-//! path classifies its own record. A device error fails the cases of its chunk (status
+//! path classifies its own record. Cases a [`SeriesRequest`] chooses get a slot range of
+//! the chunk's series buffer (the others none), filled every [`SeriesPlan::every`] steps and
+//! read back with the chunk. A device error fails the cases of its chunk (status
 //! `failed`, the message names the chunk and the device error); other chunks go on. As a
 //! [`DeviceBackend`] (what `--backend auto` runs, inside a [`crate::ensemble::Fallback`]) it
 //! stops at the first device error instead, leaving the rest of the batch to the CPU.
 
 use super::context::{AdapterSelector, GpuContext, GpuError};
 use super::peaks::GpuTracker;
-use super::run::{GpuCase, GpuState, RunPipeline, WORKGROUP_SIZE};
+use super::run::{GpuCase, GpuSeriesSample, GpuState, RunPipeline, WORKGROUP_SIZE};
 use super::table::GpuTable;
 use crate::analysis::{classify_run, Tolerances, DEFAULT_MIN_SWING_M};
-use crate::ensemble::{Backend, Case, DeviceBackend, DeviceFailure, OnDone, Summary};
+use crate::ensemble::{
+    Backend, Case, CaseSeries, DeviceBackend, DeviceFailure, OnDone, SeriesPlan, SeriesRequest,
+    SeriesSample, SeriesSpec, Summary,
+};
 use crate::simulate::{Precision, Simulation, StepPlan};
+use std::ops::Range;
 use std::sync::Mutex;
 
 /// Tuning of the GPU batch (defaults: [`GpuOptions::default`]).
@@ -71,7 +77,10 @@ struct Ready {
     state: GpuState,
     cant_m: f64,
     speed_mps: f64,
+    dt_s: f64,
     note: Option<String>,
+    /// The series plan of a chosen case.
+    series: Option<SeriesPlan>,
 }
 
 /// The GPU backend: a device, the compiled batch pipeline, the contact table on the device
@@ -144,8 +153,44 @@ impl GpuBackend {
         }
     }
 
+    /// Most series samples one chunk may hold (the device's storage binding and buffer
+    /// sizes).
+    pub fn series_capacity(&self) -> u64 {
+        let limits = &self.context.limits;
+        let sample = std::mem::size_of::<GpuSeriesSample>() as u64;
+        limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size)
+            / sample
+    }
+
+    /// The chunks of `ready`: consecutive runs of at most [`Self::chunk_capacity`] cases
+    /// whose series slots fit [`Self::series_capacity`].
+    fn chunks(&self, ready: &[Ready]) -> Vec<Range<usize>> {
+        let (capacity, slot_capacity) = (self.chunk_capacity(), self.series_capacity());
+        let mut chunks = Vec::new();
+        let (mut start, mut slots) = (0, 0u64);
+        for (i, r) in ready.iter().enumerate() {
+            let own = r.case.series_slots as u64;
+            if i > start && (i - start == capacity || slots + own > slot_capacity) {
+                chunks.push(start..i);
+                (start, slots) = (i, 0);
+            }
+            slots += own;
+        }
+        if start < ready.len() {
+            chunks.push(start..ready.len());
+        }
+        chunks
+    }
+
     /// Sets one case up for the GPU (the CPU f32 path's model, plan and initial state).
-    fn ready(&self, index: usize, case: &Case) -> Result<Ready, String> {
+    fn ready(
+        &self,
+        index: usize,
+        case: &Case,
+        series: Option<SeriesSpec>,
+    ) -> Result<Ready, String> {
         let sim = &self.simulation;
         let prepared = sim
             .prepare(case, Precision::F32)
@@ -160,6 +205,14 @@ impl GpuBackend {
             ));
         }
         let run = &prepared.run_case;
+        let series = series.map(|spec| SeriesPlan::of(&spec, run.speed_mps * run.dt_s, plan.steps));
+        let slots = series.map_or(0, |s| s.most_samples(plan.steps));
+        if slots > self.series_capacity() {
+            return Err(format!(
+                "a series of {slots} samples exceeds the {} one GPU buffer holds",
+                self.series_capacity()
+            ));
+        }
         Ok(Ready {
             index,
             case: GpuCase {
@@ -173,11 +226,17 @@ impl GpuBackend {
                 y_limit: plan.y_limit as f32,
                 yaw_limit: plan.yaw_limit as f32,
                 settle: (&plan.settle).into(),
+                series_every: series.map_or(0, |s| s.every.min(u32::MAX as u64) as u32),
+                series_base: 0,
+                series_slots: slots as u32,
+                _pad: 0,
             },
             state: GpuState::start(&prepared.x0),
             cant_m: prepared.track.cant_m,
             speed_mps: run.speed_mps,
+            dt_s: run.dt_s,
             note: prepared.note.clone(),
+            series,
         })
     }
 
@@ -189,7 +248,12 @@ impl GpuBackend {
         chunk: &[Ready],
         on_done: &mut OnDone<'_>,
     ) -> anyhow::Result<Result<(), String>> {
-        let cases: Vec<GpuCase> = chunk.iter().map(|r| r.case).collect();
+        let mut cases: Vec<GpuCase> = chunk.iter().map(|r| r.case).collect();
+        let mut series_slots = 0u32;
+        for case in &mut cases {
+            case.series_base = series_slots;
+            series_slots += case.series_slots;
+        }
         let states: Vec<GpuState> = chunk.iter().map(|r| r.state).collect();
         let result = if self.options.inject_device_error_in_chunk == Some(number) {
             Err(GpuError::Run {
@@ -202,6 +266,7 @@ impl GpuBackend {
                 &self.table,
                 &cases,
                 &states,
+                series_slots,
                 self.steps_per_dispatch(chunk.len()),
                 self.options.dispatches_per_submit,
             )
@@ -222,8 +287,18 @@ impl GpuBackend {
             stats.submissions += out.submissions;
             stats.planned_submissions += out.planned_submissions;
         }
-        for ((ready, state), tracker) in chunk.iter().zip(&out.states).zip(&out.trackers) {
-            on_done(ready.index, summary(ready, state, tracker))?;
+        for (k, ready) in chunk.iter().enumerate() {
+            let (state, case) = (&out.states[k], &cases[k]);
+            let series = ready.series.map(|plan| {
+                let start = case.series_base as usize;
+                let end = start + (state.series_len.min(case.series_slots) as usize);
+                case_series(ready, &plan, &out.series[start..end])
+            });
+            let summary = Summary {
+                series,
+                ..summary(ready, state, &out.trackers[k])
+            };
+            on_done(ready.index, summary)?;
         }
         Ok(Ok(()))
     }
@@ -234,14 +309,16 @@ impl GpuBackend {
     fn run_chunks(
         &self,
         cases: &[Case],
+        series: &SeriesRequest,
         on_done: &mut OnDone<'_>,
         stop_at_device_error: bool,
     ) -> anyhow::Result<Option<DeviceFailure>> {
         use rayon::prelude::*;
+        series.validate()?;
         let prepared: Vec<Result<Ready, String>> = cases
             .par_iter()
             .enumerate()
-            .map(|(index, case)| self.ready(index, case))
+            .map(|(index, case)| self.ready(index, case, series.for_case(index)))
             .collect();
         let mut ready = Vec::with_capacity(cases.len());
         for (index, item) in prepared.into_iter().enumerate() {
@@ -250,13 +327,13 @@ impl GpuBackend {
                 Err(reason) => on_done(index, Summary::failed(reason))?,
             }
         }
-        let capacity = self.chunk_capacity();
-        for (number, chunk) in ready.chunks(capacity).enumerate() {
+        for (number, range) in self.chunks(&ready).into_iter().enumerate() {
+            let chunk = &ready[range.clone()];
             let Err(message) = self.run_chunk(number + 1, chunk, on_done)? else {
                 continue;
             };
             if stop_at_device_error {
-                let unreported = ready[number * capacity..].iter().map(|r| r.index);
+                let unreported = ready[range.start..].iter().map(|r| r.index);
                 return Ok(Some(DeviceFailure {
                     error: message,
                     unreported: unreported.collect(),
@@ -267,6 +344,21 @@ impl GpuBackend {
             }
         }
         Ok(None)
+    }
+}
+
+/// The series of a case from its samples: distance `step · dt · v` in f64, as the CPU path
+/// forms it.
+fn case_series(ready: &Ready, plan: &SeriesPlan, samples: &[GpuSeriesSample]) -> CaseSeries {
+    CaseSeries {
+        samples: samples
+            .iter()
+            .map(|s| {
+                let distance_m = s.step as f64 * ready.dt_s * ready.speed_mps;
+                SeriesSample::of_values(distance_m, s.values.map(|v| v as f64))
+            })
+            .collect(),
+        ..plan.series()
     }
 }
 
@@ -288,7 +380,16 @@ impl Backend for GpuBackend {
     }
 
     fn run(&self, cases: &[Case], on_done: &mut OnDone<'_>) -> anyhow::Result<()> {
-        self.run_chunks(cases, on_done, false).map(|_| ())
+        self.run_with_series(cases, &SeriesRequest::none(), on_done)
+    }
+
+    fn run_with_series(
+        &self,
+        cases: &[Case],
+        series: &SeriesRequest,
+        on_done: &mut OnDone<'_>,
+    ) -> anyhow::Result<()> {
+        self.run_chunks(cases, series, on_done, false).map(|_| ())
     }
 }
 
@@ -296,8 +397,9 @@ impl DeviceBackend for GpuBackend {
     fn run_until_device_error(
         &self,
         cases: &[Case],
+        series: &SeriesRequest,
         on_done: &mut OnDone<'_>,
     ) -> anyhow::Result<Option<DeviceFailure>> {
-        self.run_chunks(cases, on_done, true)
+        self.run_chunks(cases, series, on_done, true)
     }
 }

@@ -2,7 +2,8 @@
 //! [`GpuState`] states, [`GpuTracker`] peak records), the batch pipeline, and one chunk's run:
 //! upload, a bounded number of RK4 steps per dispatch, submissions of a few dispatches until
 //! the longest case's plan is done or (early exit) no case of the chunk is still running,
-//! then the read-back of the states and records only.
+//! then the read-back of the states and records only, and of the series buffer
+//! ([`GpuSeriesSample`]) when a case of the chunk records a series.
 
 use super::context::{GpuContext, GpuError};
 use super::model::GpuParams;
@@ -27,8 +28,15 @@ pub struct GpuCase {
     pub y_limit: f32,
     pub yaw_limit: f32,
     pub settle: GpuSettleCriterion,
+    /// Steps between series samples; 0: this case records no series.
+    pub series_every: u32,
+    /// The case's first slot in the chunk's series buffer.
+    pub series_base: u32,
+    /// The case's slots (most samples it records).
+    pub series_slots: u32,
+    pub _pad: u32,
 }
-const _: () = assert!(std::mem::size_of::<GpuCase>() == 44 * 4);
+const _: () = assert!(std::mem::size_of::<GpuCase>() == 48 * 4);
 
 /// Case still running, finished its distance, stopped by a stop criterion, or stopped
 /// because it settled.
@@ -48,7 +56,8 @@ pub struct GpuState {
     /// Nadal's limit exceeded since `climbing_since` [m] (1) or not (0).
     pub climbing: u32,
     pub climbing_since: f32,
-    pub _pad0: u32,
+    /// Series samples recorded so far.
+    pub series_len: u32,
     pub _pad1: u32,
 }
 const _: () = assert!(std::mem::size_of::<GpuState>() == 48 * 4);
@@ -65,6 +74,17 @@ impl GpuState {
         }
     }
 }
+
+/// Mirror of WGSL `SeriesSample` (run.wgsl): one sample of a case's decimated series, the
+/// step it was taken at and the quantities of
+/// [`SERIES_STATE_INDICES`](crate::ensemble::series::SERIES_STATE_INDICES), in order.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct GpuSeriesSample {
+    pub step: u32,
+    pub values: [f32; 7],
+}
+const _: () = assert!(std::mem::size_of::<GpuSeriesSample>() == 8 * 4);
 
 /// Mirror of WGSL `Control` (run.wgsl).
 #[repr(C)]
@@ -121,12 +141,14 @@ pub fn grid(count: u32, max_per_dimension: u32) -> (u32, u32, u32) {
     (x, y, x * WORKGROUP_SIZE)
 }
 
-/// One chunk's result: final states and peak records, in case order, and how many
-/// submissions it took against the number its longest case's plan needs.
+/// One chunk's result: final states and peak records, in case order, the series buffer
+/// (empty when no case records a series), and how many submissions it took against the
+/// number its longest case's plan needs.
 #[derive(Debug, Clone)]
 pub struct ChunkResult {
     pub states: Vec<GpuState>,
     pub trackers: Vec<GpuTracker>,
+    pub series: Vec<GpuSeriesSample>,
     pub submissions: u64,
     pub planned_submissions: u64,
 }
@@ -144,12 +166,17 @@ impl RunPipeline {
     /// shader counts the cases still running after a submission's last dispatch (the counter
     /// is zeroed just before it); that 4-byte count comes back with each submission, and the
     /// chunk ends early once it is zero: every case finished, stopped or settled.
+    /// `series_slots` series samples (the cases' `series_base`/`series_slots` ranges) are
+    /// read back at the end; with none, a one-sample buffer no case writes is bound instead
+    /// and nothing more comes back.
+    #[allow(clippy::too_many_arguments)]
     pub fn run_chunk(
         &self,
         ctx: &GpuContext,
         table: &GpuTable,
         cases: &[GpuCase],
         states: &[GpuState],
+        series_slots: u32,
         steps_per_dispatch: u32,
         dispatches_per_submit: u32,
     ) -> Result<ChunkResult, GpuError> {
@@ -157,12 +184,14 @@ impl RunPipeline {
         let (gx, gy, row_stride) = grid(count, ctx.limits.max_compute_workgroups_per_dimension);
         let trackers = vec![GpuTracker::empty(); cases.len()];
         let copy = wgpu::BufferUsages::COPY_SRC;
-        let (case_buf, state_buf, tracker_buf, control_buf, running_buf, bind_group) = ctx
-            .capture("uploading the chunk", || {
+        let series = vec![GpuSeriesSample::zeroed(); series_slots.max(1) as usize];
+        let (case_buf, state_buf, tracker_buf, control_buf, running_buf, series_buf, bind_group) =
+            ctx.capture("uploading the chunk", || {
                 let case_buf = ctx.storage("railstab cases", cases, wgpu::BufferUsages::empty());
                 let state_buf = ctx.storage("railstab states", states, copy);
                 let tracker_buf = ctx.storage("railstab records", &trackers, copy);
                 let running_buf = ctx.storage("railstab running", &[0u32], copy);
+                let series_buf = ctx.storage("railstab series", &series, copy);
                 let control = GpuControl {
                     case_count: count,
                     steps_per_dispatch: steps_per_dispatch.max(1),
@@ -179,6 +208,7 @@ impl RunPipeline {
                     (4, &tracker_buf),
                     (5, &control_buf),
                     (8, &running_buf),
+                    (9, &series_buf),
                 ]
                 .map(|(binding, buffer)| wgpu::BindGroupEntry {
                     binding,
@@ -195,6 +225,7 @@ impl RunPipeline {
                     tracker_buf,
                     control_buf,
                     running_buf,
+                    series_buf,
                     bind_group,
                 ))
             })?;
@@ -229,6 +260,11 @@ impl RunPipeline {
         Ok(ChunkResult {
             states: ctx.read_back("reading the states", &state_buf)?,
             trackers: ctx.read_back("reading the peak records", &tracker_buf)?,
+            series: if series_slots == 0 {
+                Vec::new()
+            } else {
+                ctx.read_back("reading the series", &series_buf)?
+            },
             submissions,
             planned_submissions: dispatches.div_ceil(per_submit),
         })

@@ -5,7 +5,7 @@
 //! [`batch_module`] is the module the backend runs; [`probe_module`] appends the test entry
 //! points of `probe.wgsl`. Bindings (group 0) are numbered across the whole module: 0-1 the
 //! table (table.wgsl), 2-5 the cases, states, records and control (run.wgsl), 6-7 the probe
-//! buffers (probe.wgsl), 8 the count of running cases (run.wgsl).
+//! buffers (probe.wgsl), 8 the count of running cases and 9 the series samples (run.wgsl).
 
 /// One stage file: its name (for messages) and source.
 #[derive(Debug, Clone, Copy)]

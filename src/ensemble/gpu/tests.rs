@@ -342,7 +342,8 @@ mod early_exit_and_fallback {
     use crate::analysis::RunClass;
     use crate::ensemble::gpu::{GpuBackend, GpuOptions};
     use crate::ensemble::{
-        Backend, Case, CpuBackend, DeviceBackend, DeviceFailure, Fallback, OnDone, Status,
+        Backend, Case, CpuBackend, DeviceBackend, DeviceFailure, Fallback, OnDone, SeriesRequest,
+        Status,
     };
     use std::cell::RefCell;
 
@@ -389,9 +390,10 @@ mod early_exit_and_fallback {
         fn run_until_device_error(
             &self,
             cases: &[Case],
+            series: &SeriesRequest,
             on_done: &mut OnDone<'_>,
         ) -> anyhow::Result<Option<DeviceFailure>> {
-            self.0.run_until_device_error(cases, on_done)
+            self.0.run_until_device_error(cases, series, on_done)
         }
     }
 
