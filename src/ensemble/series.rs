@@ -126,7 +126,7 @@ impl SeriesPlan {
         let every = if steps / requested_every < cap {
             requested_every
         } else {
-            steps.div_ceil(cap - 1).max(requested_every)
+            (steps / cap + 1).max(requested_every)
         };
         SeriesPlan {
             every,
@@ -303,5 +303,14 @@ mod tests {
         assert_eq!(sub.for_case(1).map(|s| s.spacing_m), Some(0.5));
         assert_eq!(sub.for_case(0), None);
         assert!(SeriesRequest::new(vec![], 0.0).validate().is_err());
+    }
+
+    /// run.wgsl's `record_series` writes these state indices, in this order.
+    #[test]
+    fn recorded_state_indices_are_those_the_shader_writes() {
+        assert_eq!(SERIES_STATE_INDICES, [6, 27, 9, 11, 14, 15, 16]);
+        let shader = include_str!("../../shaders/run.wgsl");
+        assert!(shader
+            .contains("array<f32, 7>((*x)[6], (*x)[27], (*x)[9], (*x)[11], (*x)[14], (*x)[15],"));
     }
 }

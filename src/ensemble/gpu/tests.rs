@@ -456,3 +456,200 @@ mod early_exit_and_fallback {
         );
     }
 }
+
+/// Decimated series of chosen cases: the GPU's against the CPU f32 twin's, sample for
+/// sample; series requests leave the summaries alone; the capacity decimates more.
+mod series {
+    use super::batch::{impact, mixed_batch};
+    use super::{gpu, hsfv1};
+    use crate::ensemble::gpu::{GpuBackend, GpuOptions};
+    use crate::ensemble::{
+        Backend, Case, CaseSeries, CpuBackend, OnDone, SeriesRequest, SeriesSpec, Summary,
+    };
+    use crate::simulate::Precision;
+
+    fn run(backend: &dyn Backend, cases: &[Case], series: &SeriesRequest) -> Vec<Summary> {
+        let mut out: Vec<Option<Summary>> = vec![None; cases.len()];
+        let on_done: &mut OnDone<'_> = &mut |i, s| {
+            assert!(out[i].replace(s).is_none(), "case {i} reported twice");
+            Ok(())
+        };
+        backend.run_with_series(cases, series, on_done).unwrap();
+        out.into_iter().map(|s| s.expect("reported")).collect()
+    }
+
+    /// The CPU f32 twin's series of one case.
+    fn cpu_f32_series(case: &Case, spec: &SeriesSpec) -> CaseSeries {
+        let sim = hsfv1();
+        let p = sim.prepare(case, Precision::F32).unwrap();
+        let summary = sim.run_prepared(p, Some(spec)).unwrap();
+        summary.series.expect("a series was asked for")
+    }
+
+    /// A straight periodic run, a curved one and a run that leaves the tables at once,
+    /// 40 m each.
+    fn short_batch() -> Vec<Case> {
+        let mut cases: Vec<Case> = mixed_batch()
+            .into_iter()
+            .take(3)
+            .map(|c| Case {
+                distance_m: 40.0,
+                ..c
+            })
+            .collect();
+        cases.push(impact(60.0));
+        cases
+    }
+
+    /// Same length, the same distances, and every quantity within the whole-run parity
+    /// tolerance: 1 % of the CPU value or 0.05 mm for displacements; 1 % of the CPU
+    /// series' largest magnitude for velocities and angles (which pass through zero).
+    fn assert_series_match(what: &str, gpu: &CaseSeries, cpu: &CaseSeries) -> f64 {
+        assert_eq!(gpu.samples.len(), cpu.samples.len(), "{what}: lengths");
+        assert_eq!(
+            (gpu.spacing_m, gpu.decimated),
+            (cpu.spacing_m, cpu.decimated)
+        );
+        let scale: Vec<f64> = (1..8)
+            .map(|k| {
+                cpu.samples
+                    .iter()
+                    .map(|s| s.values()[k].abs())
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        let mut worst = 0.0f64;
+        for (n, (g, c)) in gpu.samples.iter().zip(&cpu.samples).enumerate() {
+            let (g, c) = (g.values(), c.values());
+            assert_eq!(g[0], c[0], "{what}: distance of sample {n}");
+            for k in 1..8 {
+                let displacement = matches!(k, 1 | 4 | 6 | 7);
+                let tol = if displacement {
+                    (0.01 * c[k].abs()).max(5e-5)
+                } else {
+                    0.01 * scale[k - 1]
+                };
+                let d = (g[k] - c[k]).abs();
+                worst = worst.max(d / tol);
+                assert!(
+                    d <= tol,
+                    "{what}: sample {n} column {k}: gpu {} cpu {}",
+                    g[k],
+                    c[k]
+                );
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn gpu_series_matches_cpu_f32_series_sample_for_sample() {
+        if gpu().is_none() {
+            return;
+        }
+        let backend = GpuBackend::new(hsfv1().clone(), GpuOptions::default()).unwrap();
+        let cases = short_batch();
+        let request = SeriesRequest::new(vec![0, 2, 3], 0.5);
+        let spec = request.for_case(0).unwrap();
+        let summaries = run(&backend, &cases, &request);
+        assert!(summaries[1].series.is_none(), "case 1 was not chosen");
+        let mut worst = 0.0f64;
+        for i in [0, 2, 3] {
+            let gpu = summaries[i].series.as_ref().expect("chosen case");
+            let cpu = cpu_f32_series(&cases[i], &spec);
+            worst = worst.max(assert_series_match(&format!("case {i}"), gpu, &cpu));
+            eprintln!("case {i}: {} samples", gpu.samples.len());
+        }
+        // 40 m every 0.5 m, from 0 to 40 m inclusive; the impact case stops within metres.
+        let full = summaries[0].series.as_ref().unwrap();
+        assert_eq!(full.samples.len(), 81);
+        assert!((full.samples[80].distance_m - 40.0).abs() < 0.01);
+        assert!(summaries[3].series.as_ref().unwrap().samples.len() < 10);
+        eprintln!("series parity: worst difference {worst:.3} of the tolerance");
+    }
+
+    #[test]
+    fn series_requests_leave_the_summaries_unchanged_across_chunks() {
+        if gpu().is_none() {
+            return;
+        }
+        let options = GpuOptions {
+            max_chunk_cases: 2,
+            ..GpuOptions::default()
+        };
+        let backend = GpuBackend::new(hsfv1().clone(), options).unwrap();
+        let cases: Vec<Case> = short_batch()
+            .into_iter()
+            .map(|c| Case {
+                distance_m: 20.0,
+                ..c
+            })
+            .collect();
+        let plain = run(&backend, &cases, &SeriesRequest::none());
+        let with = run(&backend, &cases, &SeriesRequest::new(vec![1, 2], 1.0));
+        for (i, (p, w)) in plain.iter().zip(&with).enumerate() {
+            assert!(p.series.is_none());
+            assert_eq!(w.series.is_some(), i == 1 || i == 2, "case {i}");
+            let stripped = Summary {
+                series: None,
+                ..w.clone()
+            };
+            assert_eq!(&stripped, p, "case {i}");
+        }
+        // Chunk 1 holds cases 0-1, chunk 2 cases 2-3: each chosen case has its own series.
+        let spec = SeriesRequest::new(vec![0], 1.0).for_case(0).unwrap();
+        for i in [1, 2] {
+            let cpu = cpu_f32_series(&cases[i], &spec);
+            assert_series_match(&format!("case {i}"), with[i].series.as_ref().unwrap(), &cpu);
+        }
+    }
+
+    #[test]
+    fn series_beyond_capacity_is_decimated_more_on_gpu_and_cpu_alike() {
+        if gpu().is_none() {
+            return;
+        }
+        let backend = GpuBackend::new(hsfv1().clone(), GpuOptions::default()).unwrap();
+        let cases = vec![Case {
+            distance_m: 30.0,
+            ..mixed_batch()[0].clone()
+        }];
+        // 30 m every 0.5 m would be 61 samples; at most 20 fit.
+        let request = SeriesRequest {
+            max_samples: 20,
+            ..SeriesRequest::new(vec![0], 0.5)
+        };
+        let gpu = run(&backend, &cases, &request).remove(0).series.unwrap();
+        let cpu = cpu_f32_series(&cases[0], &request.for_case(0).unwrap());
+        assert!(gpu.decimated && gpu.spacing_m > 0.5, "{}", gpu.spacing_m);
+        assert!(gpu.samples.len() <= 20 && gpu.samples.len() >= 15);
+        assert!(gpu.decimation_note().unwrap().contains("20 samples"));
+        assert_series_match("decimated", &gpu, &cpu);
+    }
+
+    /// The CPU backend (f64) returns the series of the chosen cases only, at the same
+    /// distances as the f32 twin (needs no GPU).
+    #[test]
+    fn cpu_backend_returns_series_of_chosen_cases() {
+        let cases: Vec<Case> = short_batch()
+            .into_iter()
+            .take(2)
+            .map(|c| Case {
+                distance_m: 10.0,
+                ..c
+            })
+            .collect();
+        let request = SeriesRequest::new(vec![1], 0.5);
+        let summaries = run(&CpuBackend::new(hsfv1().clone(), 1), &cases, &request);
+        assert!(summaries[0].series.is_none());
+        let f64_series = summaries[1].series.as_ref().unwrap();
+        let f32_series = cpu_f32_series(&cases[1], &request.for_case(1).unwrap());
+        // 10 m every 0.5 m (rounded to whole steps): 20 or 21 samples.
+        assert_eq!(f64_series.samples.len(), f32_series.samples.len());
+        assert!((20..=21).contains(&f64_series.samples.len()));
+        for (a, b) in f64_series.samples.iter().zip(&f32_series.samples) {
+            assert_eq!(a.distance_m, b.distance_m);
+            assert!((a.y_lw_m - b.y_lw_m).abs() < 5e-5, "{a:?} {b:?}");
+        }
+    }
+}
