@@ -5,10 +5,12 @@
 //! `cargo bench --bench gpu` (1 000 and 10 000 cases x 10 m by default);
 //! `RAILSTAB_BENCH_CASES=10000 RAILSTAB_BENCH_DISTANCE=2000 cargo bench --bench gpu` for the
 //! 2000 m sweep. `RAILSTAB_BENCH_CPU=0` skips the CPU runs (a big GPU sweep alone).
+//! The GPU batch runs again with the decimated series (every 0.5 m) of its first
+//! `RAILSTAB_BENCH_SERIES` cases (default 10; 0 skips it), to show what series cost.
 //! Without a GPU adapter it says so and exits.
 
 use railstab::ensemble::gpu::{GpuBackend, GpuOptions};
-use railstab::ensemble::{Backend, Case, CpuBackend, Summary};
+use railstab::ensemble::{Backend, Case, CpuBackend, SeriesRequest, Summary};
 use railstab::simulate::{Precision, Simulation, StepSize};
 use railstab::track::{CantRule, Turn};
 use railstab::vehicle::Vehicle;
@@ -45,10 +47,19 @@ fn cases(sim: &Simulation, n: usize, distance_m: f64) -> Vec<Case> {
 
 /// Runs `cases` on `backend`, summaries in case order, and the wall time [s].
 fn timed(backend: &dyn Backend, cases: &[Case]) -> (Vec<Option<Summary>>, f64) {
+    timed_with(backend, cases, &SeriesRequest::none())
+}
+
+/// [`timed`] with the series `series` asks for.
+fn timed_with(
+    backend: &dyn Backend,
+    cases: &[Case],
+    series: &SeriesRequest,
+) -> (Vec<Option<Summary>>, f64) {
     let mut out = vec![None; cases.len()];
     let t = Instant::now();
     backend
-        .run(cases, &mut |i, s| {
+        .run_with_series(cases, series, &mut |i, s| {
             out[i] = Some(s);
             Ok(())
         })
@@ -95,6 +106,9 @@ fn main() {
     let cpu = CpuBackend::new(sim.clone(), 0);
     println!("gpu bench: {} vs {}", gpu.name(), cpu.name());
     let distances = env_list("RAILSTAB_BENCH_DISTANCE", "10");
+    let series_cases = env_list("RAILSTAB_BENCH_SERIES", "10")
+        .first()
+        .map_or(0, |&n| n as usize);
     for n in env_list("RAILSTAB_BENCH_CASES", "1000,10000") {
         for &distance_m in &distances {
             let batch = cases(&sim, n as usize, distance_m);
@@ -104,6 +118,21 @@ fn main() {
                 "{n} cases x {distance_m} m ({simulated:.0} case-s): gpu {gpu_s:.2} s = {:.1} case-s/s",
                 simulated / gpu_s
             );
+            if series_cases > 0 {
+                let request = SeriesRequest::new((0..series_cases).collect(), 0.5);
+                let (with, series_s) = timed_with(&gpu, &batch, &request);
+                let samples: usize = with
+                    .iter()
+                    .flatten()
+                    .filter_map(|s| s.series.as_ref())
+                    .map(|s| s.samples.len())
+                    .sum();
+                println!(
+                    "  gpu with the series of {series_cases} cases every 0.5 m ({samples} samples): \
+                     {series_s:.2} s ({:.2}x the plain batch)",
+                    series_s / gpu_s
+                );
+            }
             if !with_cpu {
                 continue;
             }
