@@ -1,5 +1,6 @@
 //! Options every batch command shares (`map`, `bifurcation`, `threshold`, ...): which backend
-//! runs the cases, how many CPU threads, resume, shard of a job array, output folder. Flatten
+//! runs the cases, how many CPU threads, resume, shard of a job array, output folder, the
+//! decimated series of chosen cases (`--series-case`, written by [`super::series`]). Flatten
 //! [`EngineArgs`] into a command's args and build the backend and run options from it.
 
 use crate::ensemble::gpu::{AdapterSelector, GpuBackend, GpuOptions};

@@ -97,7 +97,7 @@ impl Backend for Fallback<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ensemble::{CpuBackend, Simulator, Summary};
+    use crate::ensemble::{CpuBackend, SeriesPlan, SeriesSpec, Simulator, Summary};
     use crate::track::{CantRule, Turn};
     use std::cell::RefCell;
 
@@ -135,11 +135,19 @@ mod tests {
         }
     }
 
-    /// A CPU "simulator" whose summaries say "cpu v" (to tell who ran what).
+    /// A CPU "simulator" whose summaries say "cpu v" (to tell who ran what), with an empty
+    /// series when one is asked for.
     struct Marker;
     impl Simulator for Marker {
         fn simulate(&self, case: &Case) -> Summary {
             Summary::failed(format!("cpu {}", case.v_mps))
+        }
+        fn simulate_with_series(&self, case: &Case, series: Option<&SeriesSpec>) -> Summary {
+            let plan = series.map(|spec| SeriesPlan::of(spec, 0.01, 100));
+            Summary {
+                series: plan.map(|p| p.series()),
+                ..self.simulate(case)
+            }
         }
     }
 
@@ -201,6 +209,30 @@ mod tests {
                 && w.contains("cpu (2 threads)"),
             "{w}"
         );
+    }
+
+    /// The chosen cases the fallback runs keep their series request, re-indexed.
+    #[test]
+    fn fallback_records_the_series_of_chosen_cases_it_runs() {
+        let backend = Fallback::new(
+            Box::new(FlakyDevice {
+                chunk: 3,
+                good_chunks: 1,
+            }),
+            Box::new(CpuBackend::new(Marker, 1)),
+        )
+        .with_warnings(|_| {});
+        let batch = cases(6);
+        let request = SeriesRequest::new(vec![1, 4], 0.5);
+        let mut has_series = vec![false; batch.len()];
+        backend
+            .run_with_series(&batch, &request, &mut |i, s| {
+                has_series[i] = s.series.is_some();
+                Ok(())
+            })
+            .unwrap();
+        // Cases 0-2 ran on the "device" (which records none), 3-5 on the fallback.
+        assert_eq!(has_series, [false, false, false, false, true, false]);
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //! Each WGSL stage in `shaders/` has its host module here, of the same name: `table`
 //! (contact-table lookup), `model` (Hertz + right-hand side, [`GpuParams`]), `peaks` (the
 //! per-case peak record, [`GpuTracker`]), `run` (RK4 and the batch driver, [`GpuCase`],
-//! [`GpuState`], [`RunPipeline`]) and `probe` (test entry points). [`shaders`] assembles the
+//! [`GpuState`], the decimated series of chosen cases [`GpuSeriesSample`], [`RunPipeline`]) and `probe` (test entry points). [`shaders`] assembles the
 //! stage files into modules; [`context`] opens the device ([`GpuContext`]); [`backend`] is the
 //! engine's [`Backend`](crate::ensemble::Backend) ([`GpuBackend`]).
 //!
@@ -28,7 +28,7 @@ pub use context::{
 };
 pub use model::GpuParams;
 pub use peaks::{GpuSettle, GpuSettleCriterion, GpuTracker};
-pub use run::{GpuCase, GpuState, RunPipeline};
+pub use run::{GpuCase, GpuSeriesSample, GpuState, RunPipeline};
 
 #[cfg(test)]
 pub(crate) mod tests;
