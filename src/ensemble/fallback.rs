@@ -6,6 +6,7 @@
 
 use super::backend::{Backend, OnDone};
 use super::case::Case;
+use super::series::SeriesRequest;
 
 /// A device error that stopped a batch, and the cases not reported when it happened.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -18,11 +19,13 @@ pub struct DeviceFailure {
 
 /// A backend on a device that can fail as a whole (a GPU).
 pub trait DeviceBackend: Backend {
-    /// Runs `cases` like [`Backend::run`], but stops at the first device error and returns
-    /// it with the cases it has not reported (`Ok(None)`: every case was reported).
+    /// Runs `cases` like [`Backend::run_with_series`], but stops at the first device error
+    /// and returns it with the cases it has not reported (`Ok(None)`: every case was
+    /// reported).
     fn run_until_device_error(
         &self,
         cases: &[Case],
+        series: &SeriesRequest,
         on_done: &mut OnDone<'_>,
     ) -> anyhow::Result<Option<DeviceFailure>>;
 }
@@ -59,7 +62,17 @@ impl Backend for Fallback<'_> {
     }
 
     fn run(&self, cases: &[Case], on_done: &mut OnDone<'_>) -> anyhow::Result<()> {
-        let Some(failure) = self.device.run_until_device_error(cases, on_done)? else {
+        self.run_with_series(cases, &SeriesRequest::none(), on_done)
+    }
+
+    /// The chosen cases the fallback runs record their series there.
+    fn run_with_series(
+        &self,
+        cases: &[Case],
+        series: &SeriesRequest,
+        on_done: &mut OnDone<'_>,
+    ) -> anyhow::Result<()> {
+        let Some(failure) = self.device.run_until_device_error(cases, series, on_done)? else {
             return Ok(());
         };
         (self.warn)(&format!(
@@ -73,16 +86,18 @@ impl Backend for Fallback<'_> {
             .iter()
             .map(|&i| cases[i].clone())
             .collect();
-        self.fallback.run(&rest, &mut |local, summary| {
-            on_done(failure.unreported[local], summary)
-        })
+        let rest_series = series.within(&failure.unreported);
+        self.fallback
+            .run_with_series(&rest, &rest_series, &mut |local, summary| {
+                on_done(failure.unreported[local], summary)
+            })
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ensemble::{CpuBackend, Simulator, Summary};
+    use crate::ensemble::{CpuBackend, SeriesPlan, SeriesSpec, Simulator, Summary};
     use crate::track::{CantRule, Turn};
     use std::cell::RefCell;
 
@@ -106,6 +121,7 @@ mod tests {
         fn run_until_device_error(
             &self,
             cases: &[Case],
+            _: &SeriesRequest,
             on_done: &mut OnDone<'_>,
         ) -> anyhow::Result<Option<DeviceFailure>> {
             let good = (self.chunk * self.good_chunks).min(cases.len());
@@ -119,11 +135,19 @@ mod tests {
         }
     }
 
-    /// A CPU "simulator" whose summaries say "cpu v" (to tell who ran what).
+    /// A CPU "simulator" whose summaries say "cpu v" (to tell who ran what), with an empty
+    /// series when one is asked for.
     struct Marker;
     impl Simulator for Marker {
         fn simulate(&self, case: &Case) -> Summary {
             Summary::failed(format!("cpu {}", case.v_mps))
+        }
+        fn simulate_with_series(&self, case: &Case, series: Option<&SeriesSpec>) -> Summary {
+            let plan = series.map(|spec| SeriesPlan::of(spec, 0.01, 100));
+            Summary {
+                series: plan.map(|p| p.series()),
+                ..self.simulate(case)
+            }
         }
     }
 
@@ -185,6 +209,30 @@ mod tests {
                 && w.contains("cpu (2 threads)"),
             "{w}"
         );
+    }
+
+    /// The chosen cases the fallback runs keep their series request, re-indexed.
+    #[test]
+    fn fallback_records_the_series_of_chosen_cases_it_runs() {
+        let backend = Fallback::new(
+            Box::new(FlakyDevice {
+                chunk: 3,
+                good_chunks: 1,
+            }),
+            Box::new(CpuBackend::new(Marker, 1)),
+        )
+        .with_warnings(|_| {});
+        let batch = cases(6);
+        let request = SeriesRequest::new(vec![1, 4], 0.5);
+        let mut has_series = vec![false; batch.len()];
+        backend
+            .run_with_series(&batch, &request, &mut |i, s| {
+                has_series[i] = s.series.is_some();
+                Ok(())
+            })
+            .unwrap();
+        // Cases 0-2 ran on the "device" (which records none), 3-5 on the fallback.
+        assert_eq!(has_series, [false, false, false, false, true, false]);
     }
 
     #[test]
