@@ -1,5 +1,6 @@
 //! One simulation run: the model of a case built from the shared contact tables, the initial
-//! state (stationary solution plus the imposed disturbance), fixed-step RK4 with early stops
+//! state (stationary solution, or the centred static position where there is none, plus the
+//! imposed disturbance), fixed-step RK4 with early stops
 //! when the motion becomes unbounded or has settled on the stationary solution, the online
 //! peak record and its classification, and an optional decimated time series.
 

@@ -1,4 +1,5 @@
-//! The stop criteria shared by constant-speed runs and ramps, on states built to trip each.
+//! Tests of one run's pieces: the stop criteria shared by constant-speed runs and ramps (on states
+//! built to trip each), the settle plan, and the batch engine's choice of precision.
 
 use super::*;
 use crate::ensemble::gpu::tests::hsfv1;
