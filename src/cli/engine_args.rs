@@ -1,11 +1,15 @@
 //! Options every batch command shares (`map`, `bifurcation`, `threshold`, ...): which backend
 //! runs the cases, how many CPU threads, resume, shard of a job array, output folder, the
 //! decimated series of chosen cases (`--series-case`, written by [`super::series`]). Flatten
-//! [`EngineArgs`] into a command's args and build the backend and run options from it.
+//! [`EngineArgs`] into a command's args and build the backend and run options from it, or
+//! let it run a command's case grid ([`EngineArgs::prepare`], [`EngineArgs::run_into`]).
 
+use super::setup::SetupArgs;
 use crate::ensemble::gpu::{AdapterSelector, GpuBackend, GpuOptions};
+use crate::ensemble::{run_batch, BatchResults, Case, CaseGrid};
 use crate::ensemble::{Backend, CpuBackend, Fallback, RunOptions, SeriesRequest, Shard, Simulator};
-use crate::simulate::Precision;
+use crate::error::InputError;
+use crate::simulate::{Precision, StepRule, StepSize};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
@@ -87,6 +91,37 @@ impl EngineArgs {
     /// shard in its name when sharded (`map.shard-3-of-8.csv`).
     pub fn output_file(&self, base: &str) -> PathBuf {
         self.output.join(self.shard().file_name(base))
+    }
+
+    /// A batch command's cases and the backend to run them: the vehicle on the pair of
+    /// `setup`, the grid `grid` builds with that simulation's rule for `dt` (every case valid),
+    /// the series request checked against it, the output folder created.
+    pub fn prepare(
+        &self,
+        setup: &SetupArgs,
+        dt: StepSize,
+        grid: impl FnOnce(StepRule) -> CaseGrid,
+    ) -> anyhow::Result<(Vec<Case>, Box<dyn Backend>)> {
+        let simulation = setup.simulation()?;
+        let cases = grid(simulation.step_rule(dt)).cases()?;
+        super::series::check(self, &cases)?;
+        std::fs::create_dir_all(&self.output).map_err(|e| InputError::io(&self.output, e))?;
+        Ok((cases, self.backend(simulation)?))
+    }
+
+    /// Runs `cases` on `backend` into the results CSV `base` (shard in its name, see
+    /// [`Self::output_file`]) and writes the requested series; the results and the file.
+    pub fn run_into(
+        &self,
+        backend: &dyn Backend,
+        cases: &[Case],
+        base: &str,
+        label: &str,
+    ) -> anyhow::Result<(BatchResults, PathBuf)> {
+        let output = self.output_file(base);
+        let results = run_batch(backend, cases, &output, &self.run_options(label))?;
+        super::series::write(self, cases, &results)?;
+        Ok((results, output))
     }
 
     /// Run options for [`crate::ensemble::run_batch`]; `label` prefixes the progress bar.

@@ -5,7 +5,7 @@
 use super::engine_args::EngineArgs;
 use super::setup::{SetupArgs, TrackArgs};
 use crate::analysis::critical::{critical_speeds, CriticalSpeeds, SweepPoint};
-use crate::ensemble::{case::format_radius, parse_range, run_batch, BatchResults, Case, Summary};
+use crate::ensemble::{case::format_radius, parse_range, BatchResults, Case, Summary};
 use crate::error::InputError;
 use crate::report::{svg, Panel, Series, Style};
 use crate::simulate::StepSize;
@@ -74,29 +74,15 @@ pub fn run_bifurcation(args: &BifurcationArgs) -> anyhow::Result<()> {
 }
 
 fn sweep(radii: &[f64], track: &TrackArgs, args: &SweepArgs, name: &str) -> anyhow::Result<()> {
-    let simulation = args.setup.simulation()?;
-    let grid = track.case_grid(
-        radii,
-        parse_range(&args.speeds)?,
-        parse_range(&args.y0)?,
-        args.distance,
-        simulation.step_rule(args.dt),
-    );
-    let cases = grid.cases()?;
-    super::series::check(&args.engine, &cases)?;
-    std::fs::create_dir_all(&args.engine.output)
-        .map_err(|e| InputError::io(&args.engine.output, e))?;
-    let backend = args.engine.backend(simulation)?;
+    let (speeds, y0s) = (parse_range(&args.speeds)?, parse_range(&args.y0)?);
+    let (cases, backend) = args.engine.prepare(&args.setup, args.dt, |dt| {
+        track.case_grid(radii, speeds, y0s, args.distance, dt)
+    })?;
     eprintln!("{name}: {} cases on {}", cases.len(), backend.name());
-    let output = args.engine.output_file(&format!("{name}.csv"));
-    let results = run_batch(
-        backend.as_ref(),
-        &cases,
-        &output,
-        &args.engine.run_options(name),
-    )?;
+    let (results, output) =
+        args.engine
+            .run_into(backend.as_ref(), &cases, &format!("{name}.csv"), name)?;
     eprintln!("wrote {}", output.display());
-    super::series::write(&args.engine, &cases, &results)?;
     if args.engine.shard.is_some() {
         eprintln!("sharded run: merge the shards with `railstab merge`, then evaluate");
         return Ok(());

@@ -120,6 +120,7 @@ pub fn run_continuation(cont: &ContinuationArgs) -> anyhow::Result<()> {
     let mut state: Option<Vec<f64>> = None;
     let mut text = String::from("v_mps,status,y_max_m,y_min_m,ptp_m,frequency_hz\n");
     let mut v_n = None;
+    let step = sim.step_rule(args.dt);
     for v in speeds {
         let case = Case {
             v_mps: v,
@@ -129,7 +130,7 @@ pub fn run_continuation(cont: &ContinuationArgs) -> anyhow::Result<()> {
             y0_m: if state.is_none() { args.y0 } else { 0.0 },
             yaw0_rad: 0.0,
             distance_m: cont.distance,
-            dt_s: sim.step_rule(args.dt).dt_at(v),
+            dt_s: step.dt_at(v),
             initial_state: state.clone(),
         };
         let summary = sim.simulate(&case);

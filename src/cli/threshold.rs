@@ -6,7 +6,7 @@ use super::engine_args::EngineArgs;
 use super::setup::{SetupArgs, TrackArgs};
 use crate::analysis::critical::is_hunting;
 use crate::analysis::RunClass;
-use crate::ensemble::{parse_range, run_batch, Summary};
+use crate::ensemble::{parse_range, Summary};
 use crate::error::InputError;
 use crate::report::{svg, Panel, Series, Style};
 use crate::simulate::StepSize;
@@ -54,27 +54,13 @@ pub fn run(args: &ThresholdArgs) -> anyhow::Result<()> {
     let speeds = parse_range(&args.speeds)?;
     let mut y0s = parse_range(&args.y0)?;
     y0s.sort_by(f64::total_cmp);
-    let simulation = args.setup.simulation()?;
-    let grid = args.track.case_grid(
-        &[radius],
-        speeds.clone(),
-        y0s.clone(),
-        args.distance,
-        simulation.step_rule(args.dt),
-    );
-    let cases = grid.cases()?;
-    super::series::check(&args.engine, &cases)?;
-    std::fs::create_dir_all(&args.engine.output)
-        .map_err(|e| InputError::io(&args.engine.output, e))?;
-    let backend = args.engine.backend(simulation)?;
-    let output = args.engine.output_file("threshold_runs.csv");
-    let results = run_batch(
-        backend.as_ref(),
-        &cases,
-        &output,
-        &args.engine.run_options("threshold"),
-    )?;
-    super::series::write(&args.engine, &cases, &results)?;
+    let (cases, backend) = args.engine.prepare(&args.setup, args.dt, |dt| {
+        args.track
+            .case_grid(&[radius], speeds.clone(), y0s.clone(), args.distance, dt)
+    })?;
+    let (results, _) =
+        args.engine
+            .run_into(backend.as_ref(), &cases, "threshold_runs.csv", "threshold")?;
     if args.engine.shard.is_some() {
         return Ok(());
     }

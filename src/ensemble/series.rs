@@ -121,7 +121,7 @@ impl SeriesPlan {
     /// requested spacing in whole steps, or, when that would give more than
     /// `spec.max_samples` samples, the smallest step count that does not.
     pub fn of(spec: &SeriesSpec, step_m: f64, steps: u64) -> SeriesPlan {
-        let requested_every = ((spec.spacing_m / step_m).round() as u64).max(1);
+        let requested_every = crate::simulate::whole_steps(spec.spacing_m, step_m);
         let cap = spec.max_samples.max(2) as u64;
         let every = if steps / requested_every < cap {
             requested_every

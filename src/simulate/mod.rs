@@ -202,7 +202,7 @@ impl Simulation {
         series_spacing_m: Option<f64>,
     ) -> Result<RunResult, RunError> {
         let step_m = case.speed_mps * case.dt_s;
-        let every = series_spacing_m.map(|d| ((d / step_m).round() as u64).max(1));
+        let every = series_spacing_m.map(|d| whole_steps(d, step_m));
         self.run_every(case, track, stationary, x0, every)
     }
 
@@ -293,6 +293,11 @@ fn check_case(case: &RunCase) -> Result<(), InputError> {
     Ok(())
 }
 
+/// A spacing along the track as a whole number of steps of `step_m` metres (at least one).
+pub fn whole_steps(spacing_m: f64, step_m: f64) -> u64 {
+    ((spacing_m / step_m).round() as u64).max(1)
+}
+
 /// Contact angle beyond which a wheel counts as flanging for Nadal's criterion [rad].
 const FLANGE_ANGLE_RAD: f64 = 0.8;
 
@@ -318,7 +323,7 @@ pub struct StepPlan {
 impl StepPlan {
     pub fn of<R: Real>(case: &RunCase, table: &ModelTable<R>) -> StepPlan {
         let step_m = case.speed_mps * case.dt_s;
-        let sample_every = ((SAMPLE_SPACING_M / step_m).round() as u64).max(1);
+        let sample_every = whole_steps(SAMPLE_SPACING_M, step_m);
         StepPlan {
             steps: (case.distance_m / step_m).ceil() as u64,
             sample_every,
@@ -357,7 +362,8 @@ fn integrate<R: Real>(
         if step % plan.sample_every == 0 {
             let y = x[wheelset(0) + WS_Y];
             tracker.push(R::of(s), y);
-            // The stop criteria, every sample (0.05 m): they cost a contact evaluation.
+            // The stop criteria, every sample (0.05 m): a table lookup, and the contact forces
+            // only on a flanging wheel.
             if let Some(reason) = stops.check(model, &x, s) {
                 tracker.mark_unbounded(reason, s);
                 break;
