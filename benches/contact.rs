@@ -3,7 +3,7 @@
 //! the CPU has it; portable: the baseline-target build).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
-use railstab::contact::simplified::creep_forces_portable;
+use railstab::contact::simplified::{creep_forces_batch, creep_forces_portable};
 use railstab::contact::{creep_forces, fastsim, Contact, Creepage, FastsimConfig, Patch};
 use railstab::Real;
 
@@ -55,6 +55,28 @@ fn bench_simplified<R: Real>(
     group.finish();
 }
 
+/// The kernel on four contacts per call (as the model calls it: one per wheel).
+fn bench_batch<R: Real>(c: &mut Criterion, name: &str) {
+    let contact = contact();
+    let patch: Patch<R> = contact.patch(contact.coefficients().unwrap());
+    let inputs = creepages::<R>(1024);
+    let mut group = c.benchmark_group("contact");
+    group.throughput(Throughput::Elements(inputs.len() as u64));
+    group.bench_function(name, |b| {
+        b.iter(|| {
+            let mut sum = R::zero();
+            for four in inputs.chunks_exact(4) {
+                let creepages = [four[0], four[1], four[2], four[3]];
+                for f in creep_forces_batch(black_box(&[patch; 4]), black_box(&creepages)) {
+                    sum += f.fx + f.fy + f.mz;
+                }
+            }
+            sum
+        })
+    });
+    group.finish();
+}
+
 fn bench_reference(c: &mut Criterion) {
     let contact = contact();
     let inputs = creepages::<f64>(16);
@@ -81,6 +103,8 @@ fn bench_reference(c: &mut Criterion) {
 fn benches(c: &mut Criterion) {
     bench_simplified::<f32>(c, "simplified_f32", creep_forces);
     bench_simplified::<f64>(c, "simplified_f64", creep_forces);
+    bench_batch::<f32>(c, "simplified_f32_batch4");
+    bench_batch::<f64>(c, "simplified_f64_batch4");
     // The baseline-target build (SSE2 on x86_64) that runs where AVX is missing.
     bench_simplified::<f32>(c, "simplified_f32_portable", creep_forces_portable);
     bench_simplified::<f64>(c, "simplified_f64_portable", creep_forces_portable);

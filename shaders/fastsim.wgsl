@@ -1,10 +1,10 @@
 // fastsim.wgsl: the simplified FASTSIM kernel in f32, the twin of
 // `contact::simplified::creep_forces` (src/contact/simplified.rs; its module doc explains
-// the grid, the slip transport and the dimensionless form). Same operations in the same
-// order; the CPU version computes the next point's traction-independent row one point ahead
-// (software pipelining), a GPU thread computes each point's row right before its step,
-// which is the same arithmetic. Strips are independent, so each strip is marched to its
-// end before the next; the per-strip sums are kept and added in the CPU's order.
+// the grid, the Richardson extrapolation and the dimensionless form). Same operations in
+// the same order: the CPU marches the 8 strips as vector lanes and interleaves the fine
+// and the coarse march cell by cell; a GPU thread marches each strip to its end, fine then
+// coarse, which is the same arithmetic per strip (each march is its own chain); the strip
+// contributions are then added in the CPU's order.
 // Host wrapper: src/ensemble/gpu/fastsim.rs.
 
 struct Patch {
@@ -21,13 +21,10 @@ struct Patch {
 const FS_TINY: f32 = 1.17549435e-38;
 const FS_PI: f32 = 3.141592653589793;
 const FS_MIN_SEMI_AXIS: f32 = 1e-9;
-const FS_MAX_KAPPA: f32 = 1e4;
-const FS_MIN_ROOM: f32 = 1e-5;
 const FS_SLOPE_CAP: f32 = 1e5;
-const FS_GUARD: f32 = 1.0 + 1e-6;
 const FS_STRIPS: u32 = 8u;
-const FS_POINT_GROUP: u32 = 6u;
-const FS_POINTS: u32 = 12u;
+const FS_COARSE_CELLS: u32 = 10u;
+const FS_FINE_CELLS: u32 = 20u;
 
 // Gauss-Legendre weights of the 4-point strip rule (A&S table 25.4).
 const FS_STRIP_WEIGHTS = array<f32, 4>(
@@ -38,36 +35,11 @@ const FS_STRIP_FRAC = array<f32, 4>(
     0.5 * (1.0 + 0.3399810435848563),
     0.5 * (1.0 - 0.3399810435848563),
     0.5 * (1.0 - 0.8611363115940526));
-// (1 + node) / 2 and weight / 2 of the point rule, formed in f64 as the CPU does.
-const FS_POINT_FRAC = array<f32, 6>(
-    0.5 * (1.0 + 0.932469514203152),
-    0.5 * (1.0 + 0.6612093864662645),
-    0.5 * (1.0 + 0.2386191860831969),
-    0.5 * (1.0 - 0.2386191860831969),
-    0.5 * (1.0 - 0.6612093864662645),
-    0.5 * (1.0 - 0.932469514203152));
-const FS_POINT_HALF_WEIGHT = array<f32, 6>(
-    0.5 * 0.1713244923791704,
-    0.5 * 0.3607615730481386,
-    0.5 * 0.467913934572691,
-    0.5 * 0.467913934572691,
-    0.5 * 0.3607615730481386,
-    0.5 * 0.1713244923791704);
 
 // Split point in [-1, 1] of a linear slope (see `split_point` in simplified.rs).
 fn fs_split_point(num: f32, den: f32, half: f32) -> f32 {
     let dh = den * half;
     return -num * dh / max(max(dh * dh, num * num), FS_TINY);
-}
-
-// exp(-n/d) and the exponential-weight centre through one division (`relaxation`).
-fn fs_relaxation(n: f32, d: f32) -> vec2<f32> {
-    let d2 = d * d;
-    let tail = (0.5 * d2 + (1.0 / 6.0) * n * d) + (1.0 / 24.0) * n * n;
-    let p3 = d2 * d + n * tail;
-    let q4 = d2 * d2 + n * p3;
-    let inv = 1.0 / (p3 * q4);
-    return vec2<f32>(d2 * d2 * p3 * inv, tail * d * q4 * inv);
 }
 
 struct FsScaled {
@@ -101,19 +73,14 @@ fn fs_scaled(pt: Patch, xi: f32, eta: f32, phi: f32) -> FsScaled {
     return FsScaled(kx * cap, ky * cap, ks_y * cap, ks_x * cap, peak * inv_unit, unit, a, b);
 }
 
-// One strip: position, half-length, slopes, bound, weight and its two point groups.
+// One strip: position, half-length, slopes, bound and weight.
 struct FsStrip {
     t: f32,
     half: f32,
     slope_x: f32,
     spin_s: f32,
     bound: f32,
-    inv_bound: f32,
     weight: f32,
-    lo0: f32,
-    len0: f32,
-    lo1: f32,
-    len1: f32,
 }
 
 fn fs_strip(k: FsScaled, j: u32, t_split: f32) -> FsStrip {
@@ -125,128 +92,79 @@ fn fs_strip(k: FsScaled, j: u32, t_split: f32) -> FsStrip {
     let t = lo + len * FS_STRIP_FRAC[j % 4u];
     let c2 = max(1.0 - t * t, 0.0);
     let half = sqrt(c2);
-    let spin_s = k.ks_x * half;
-    let bound = k.fill * c2;
-    let s_split = fs_split_point(k.ky, spin_s, 1.0);
-    return FsStrip(
-        t,
-        half,
-        k.kx - k.ks_y * t,
-        spin_s,
-        bound,
-        1.0 / max(bound, FS_TINY),
-        weight * len * half,
-        s_split,
-        1.0 - s_split,
-        -1.0,
-        s_split + 1.0,
-    );
+    return FsStrip(t, half, k.kx - k.ks_y * t, k.ks_x * half, k.fill * c2, weight * len * half);
 }
 
-// Sums of one strip over the points of each group: w px, w py, w s py (group 0 then 1).
-struct FsSums {
-    g0: vec3<f32>,
-    g1: vec3<f32>,
+// Cell i of a march over n cells (`cells` in simplified.rs): centre s, 1 - s^2, the step's
+// midpoint and length, formed in f32 from the index as the CPU's table is.
+struct FsCell {
+    s: f32,
+    room: f32,
+    mid: f32,
+    ds: f32,
 }
 
-// Marches one strip from the leading edge over all points (the per-lane body of `march`).
-fn fs_march_strip(st: FsStrip, ky: f32) -> FsSums {
-    var px = 0.0;
-    var py = 0.0;
-    var slipped = -1.0;
-    var s_prev = 1.0;
-    var sums = array<vec3<f32>, 2>(vec3<f32>(0.0), vec3<f32>(0.0));
-    for (var i = 0u; i < FS_POINTS; i++) {
-        let g = i / FS_POINT_GROUP;
-        let n = i % FS_POINT_GROUP;
-        let frac = FS_POINT_FRAC[n];
-        let w = FS_POINT_HALF_WEIGHT[n];
-        let lo = select(st.lo1, st.lo0, g == 0u);
-        let len = select(st.len1, st.len0, g == 0u);
-        // The row: geometry, bound and relaxation exponent of this step.
-        let s = lo + len * frac;
-        let ds = s_prev - s;
-        let step = st.half * ds;
-        let s_mid = s + 0.5 * ds;
-        let sx = st.slope_x;
-        let sy_mid = ky + st.spin_s * s_mid;
-        let sigma_mid = sqrt(sx * sx + sy_mid * sy_mid);
-        let kd = max(1.0 - s_mid * s_mid, FS_MIN_ROOM);
-        let kn = min(sigma_mid * step * st.inv_bound, FS_MAX_KAPPA * kd);
-        let inc_x = step * sx;
-        let inc_y = step * sy_mid;
-        let limit = st.bound * (1.0 - s * s);
-        // The target direction at the exponential-weight centre of the step.
-        let rel = fs_relaxation(kn, kd);
-        let decay = rel.x;
-        let sy = ky + st.spin_s * (s + rel.y * ds);
-        let sigma = sqrt(sx * sx + sy * sy);
-        let dsx = decay * sx;
-        let dsy = decay * sy;
-        // The step.
-        let x = px;
-        let y = py;
-        let limit_floor = max(limit, FS_TINY);
-        let tx = x - inc_x;
-        let ty = y - inc_y;
-        let trial2 = tx * tx + ty * ty;
-        let slipping = trial2 > limit * limit;
-        let relax = slipping && (slipped > 0.0);
-        let big_x = sigma * (FS_GUARD * slipped) - (x * sx + y * sy);
-        let big_y = x * dsy - y * dsx;
-        let x2 = big_x * big_x;
-        let y2 = big_y * big_y;
-        let re = x2 - y2;
-        let im = 2.0 * big_x * big_y;
-        let rx = sy * im - sx * re;
-        let ry = -(sy * re + sx * im);
-        let den_relax = max(sigma * (x2 + y2), FS_TINY);
-        let den_plain = max(sqrt(trial2), limit_floor);
-        let f = limit / select(den_plain, den_relax, relax);
-        let qx = select(tx, rx, relax) * f;
-        let qy = select(ty, ry, relax) * f;
-        px = qx;
-        py = qy;
-        slipped = select(-1.0, limit, slipping);
-        let add = vec3<f32>(w * qx, w * qy, w * s * qy);
-        if (g == 0u) {
-            sums[0] = vec3<f32>(sums[0].x + add.x, sums[0].y + add.y, sums[0].z + add.z);
-        } else {
-            sums[1] = vec3<f32>(sums[1].x + add.x, sums[1].y + add.y, sums[1].z + add.z);
-        }
-        s_prev = s;
+fn fs_cell(n_cells: u32, i: u32) -> FsCell {
+    let n = f32(n_cells);
+    let index = f32(i);
+    let s = (n - 1.0 - 2.0 * index) / n;
+    var mid = (n - 2.0 * index) / n;
+    var ds = 2.0 / n;
+    if (i == 0u) {
+        mid = (2.0 * n - 1.0) / (2.0 * n);
+        ds = 1.0 / n;
     }
-    return FsSums(sums[0], sums[1]);
+    return FsCell(s, 1.0 - s * s, mid, ds);
+}
+
+// One cell of a march on one strip (`march_cell` per lane): the new traction from the last.
+fn fs_step(st: FsStrip, ky: f32, cell: FsCell, p: vec2<f32>) -> vec2<f32> {
+    let step = st.half * cell.ds;
+    let tx = p.x - step * st.slope_x;
+    let ty = p.y - step * (ky + st.spin_s * cell.mid);
+    let size = sqrt(tx * tx + ty * ty);
+    let limit = st.bound * cell.room;
+    let f = limit / max(max(size, limit), FS_TINY);
+    return vec2<f32>(tx * f, ty * f);
+}
+
+// Both marches of one strip, interleaved cell by cell as the CPU interleaves them; returns
+// the differences sum_fine - sum_coarse of px, py and s py, accumulated in the CPU's order.
+fn fs_marches(st: FsStrip, ky: f32) -> vec3<f32> {
+    var fine = vec2<f32>(0.0);
+    var coarse = vec2<f32>(0.0);
+    var d = vec3<f32>(0.0);
+    for (var i = 0u; i < FS_COARSE_CELLS; i++) {
+        let c0 = fs_cell(FS_FINE_CELLS, 2u * i);
+        fine = fs_step(st, ky, c0, fine);
+        d = vec3<f32>(d.x + fine.x, d.y + fine.y, d.z + c0.s * fine.y);
+        let c1 = fs_cell(FS_COARSE_CELLS, i);
+        coarse = fs_step(st, ky, c1, coarse);
+        d = vec3<f32>(d.x - coarse.x, d.y - coarse.y, d.z - c1.s * coarse.y);
+        let c2 = fs_cell(FS_FINE_CELLS, 2u * i + 1u);
+        fine = fs_step(st, ky, c2, fine);
+        d = vec3<f32>(d.x + fine.x, d.y + fine.y, d.z + c2.s * fine.y);
+    }
+    return d;
 }
 
 // Creep forces (fx, fy, mz) of the rail on the wheel, contact axes (`creep_forces`).
 fn creep_forces(pt: Patch, xi: f32, eta: f32, phi: f32) -> vec3<f32> {
     let k = fs_scaled(pt, xi, eta, phi);
     let t_split = fs_split_point(-k.kx, k.ks_y, 1.0);
-    // Per-strip contributions, then summed over groups (outer) and strips (inner) in the
-    // CPU's order.
-    var contrib: array<vec3<f32>, 16>;
-    for (var j = 0u; j < FS_STRIPS; j++) {
-        let st = fs_strip(k, j, t_split);
-        let sums = fs_march_strip(st, k.ky);
-        let wl0 = st.weight * st.len0;
-        let wl1 = st.weight * st.len1;
-        contrib[j] = vec3<f32>(
-            wl0 * sums.g0.x,
-            wl0 * sums.g0.y,
-            wl0 * (k.a * st.half * sums.g0.z - k.b * st.t * sums.g0.x));
-        contrib[8u + j] = vec3<f32>(
-            wl1 * sums.g1.x,
-            wl1 * sums.g1.y,
-            wl1 * (k.a * st.half * sums.g1.z - k.b * st.t * sums.g1.x));
-    }
+    let h = 2.0 / f32(FS_COARSE_CELLS);
     var fx = 0.0;
     var fy = 0.0;
     var mz = 0.0;
-    for (var m = 0u; m < 16u; m++) {
-        fx = fx + contrib[m].x;
-        fy = fy + contrib[m].y;
-        mz = mz + contrib[m].z;
+    for (var j = 0u; j < FS_STRIPS; j++) {
+        let st = fs_strip(k, j, t_split);
+        let diff = fs_marches(st, k.ky);
+        let ix = h * diff.x;
+        let iy = h * diff.y;
+        let isy = h * diff.z;
+        fx = fx + st.weight * ix;
+        fy = fy + st.weight * iy;
+        mz = mz + st.weight * (k.a * st.half * isy - k.b * st.t * ix);
     }
     let force_unit = k.a * k.b * k.unit;
     return vec3<f32>(fx * force_unit, fy * force_unit, mz * force_unit);

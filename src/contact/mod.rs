@@ -31,7 +31,7 @@ pub mod simplified;
 pub use fastsim::{fastsim, Contact, FastsimConfig, FastsimResult, TractionBound};
 pub use hertz::{hertz_shape, load_from_approach, HertzEllipse, HertzShape, Material};
 pub use kalker::{creep_coefficients, CreepCoefficients};
-pub use simplified::{creep_forces, Patch};
+pub use simplified::{creep_forces, creep_forces_batch, Patch};
 
 /// Creepages in contact-local axes (see the module doc for signs).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

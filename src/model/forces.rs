@@ -4,7 +4,7 @@
 use super::params::Params;
 use super::table::{ModelTable, TableSample};
 use super::*;
-use crate::contact::{creep_forces, load_from_approach, Creepage, Patch};
+use crate::contact::{creep_forces_batch, load_from_approach, Creepage, Patch};
 use crate::Real;
 
 /// A model instance: parameters of one case and the contact table.
@@ -43,6 +43,20 @@ struct WheelsetContact<R> {
     wheels: [WheelReport<R>; 2],
 }
 
+/// One wheel's contact as the creep-force kernel and the force assembly see it.
+#[derive(Debug, Clone, Copy)]
+struct WheelInput<R> {
+    patch: Patch<R>,
+    creepage: Creepage<R>,
+    normal: R,
+    /// Sine and cosine of the contact angle.
+    sin_cos: (R, R),
+    arm: R,
+    rolling_radius: R,
+    lead: R,
+    contact_angle: R,
+}
+
 /// Side sign: +1 left, −1 right.
 fn side<R: Real>(j: usize) -> R {
     if j == 0 {
@@ -57,8 +71,9 @@ impl<R: Real> Model<R> {
         Model { params, table }
     }
 
-    /// Contact forces of wheelset `i`.
-    fn wheelset_contact(&self, i: usize, q: &[R], v: &[R]) -> WheelsetContact<R> {
+    /// What the creep-force kernel needs of the two wheels of wheelset `i`, and what the
+    /// assembly of their forces needs besides.
+    fn wheelset_inputs(&self, i: usize, q: &[R], v: &[R]) -> [WheelInput<R>; 2] {
         let p = &self.params;
         let w = wheelset(i);
         let (x_dot, y, y_dot) = (v[w + WS_X], q[w + WS_Y], v[w + WS_Y]);
@@ -68,9 +83,8 @@ impl<R: Real> Model<R> {
         let y_rel = y - q[track];
         let y_rel_dot = y_dot - v[track];
         let sample: TableSample<R> = self.table.sample(y_rel, yaw);
-        let mut out = WheelsetContact::default();
-        for j in 0..2 {
-            let e = &sample.wheels[j];
+        std::array::from_fn(|j| {
+            let e = sample.wheels[j];
             let sigma: R = side(j);
             let (s, c) = e.contact_angle.sin_cos();
             // Vertical interpenetration relative to the rigid-contact pose, then along the normal.
@@ -93,21 +107,49 @@ impl<R: Real> Model<R> {
                 c22: e.c22,
                 c23: e.c23,
             };
-            let creep = creep_forces(&patch, Creepage { xi, eta, phi });
+            WheelInput {
+                patch,
+                creepage: Creepage { xi, eta, phi },
+                normal,
+                sin_cos: (s, c),
+                arm: e.arm,
+                rolling_radius: e.rolling_radius,
+                lead: e.lead,
+                contact_angle: e.contact_angle,
+            }
+        })
+    }
+
+    /// Contact forces of both wheelsets: the four wheels' creep forces in one kernel call
+    /// ([`creep_forces_batch`], faster than four calls, bitwise the same forces).
+    fn contacts(&self, q: &[R], v: &[R]) -> [WheelsetContact<R>; 2] {
+        let ([w0, w1], [w2, w3]) = (self.wheelset_inputs(0, q, v), self.wheelset_inputs(1, q, v));
+        let inputs = [w0, w1, w2, w3];
+        let creeps = creep_forces_batch(
+            &inputs.map(|input| input.patch),
+            &inputs.map(|input| input.creepage),
+        );
+        let mut out = [WheelsetContact::default(); 2];
+        for (n, (input, creep)) in inputs.iter().zip(creeps).enumerate() {
+            let (i, j) = (n / 2, n % 2);
+            let sigma: R = side(j);
+            let (s, c) = input.sin_cos;
+            let normal = input.normal;
             // Contact frame: normal n = (0, −σ s, c), lateral t = (0, c, σ s).
             let fx = creep.fx;
             let fy = creep.fy * c - sigma * normal * s;
             let fz = creep.fy * sigma * s + normal * c;
-            out.force[0] += fx;
-            out.force[1] += fy;
-            out.force[2] += fz;
-            out.roll_moment += sigma * e.arm * fz + e.rolling_radius * fy;
-            out.yaw_moment += e.lead * fy - sigma * e.arm * fx + c * creep.mz;
-            out.wheels[j] = WheelReport {
+            let ws = &mut out[i];
+            ws.force[0] += fx;
+            ws.force[1] += fy;
+            ws.force[2] += fz;
+            ws.roll_moment += sigma * input.arm * fz + input.rolling_radius * fy;
+            ws.yaw_moment += input.lead * fy - sigma * input.arm * fx + c * creep.mz;
+            ws.wheels[j] = WheelReport {
                 normal,
                 force: [fx, fy, fz],
-                contact_angle: e.contact_angle,
-                creepage: [xi, eta, phi],
+                contact_angle: input.contact_angle,
+                creepage: [input.creepage.xi, input.creepage.eta, input.creepage.phi],
             };
         }
         out
@@ -117,9 +159,10 @@ impl<R: Real> Model<R> {
     pub fn contact_report(&self, x: &[R]) -> ContactReport<R> {
         let (q, v) = x.split_at(N_DOF);
         let mut report = ContactReport::default();
+        let contacts = self.contacts(q, v);
         for i in 0..2 {
             report.y_rel[i] = q[wheelset(i) + WS_Y] - q[track_lateral(i)];
-            report.wheels[i] = self.wheelset_contact(i, q, v).wheels;
+            report.wheels[i] = contacts[i].wheels;
         }
         report
     }
@@ -133,7 +176,8 @@ impl<R: Real> Model<R> {
         let zero = R::zero();
         let mut body_force = [zero; 3];
         let mut body_moment = [zero; 3];
-        for i in 0..2 {
+        let contacts = self.contacts(q, v);
+        for (i, contact) in contacts.iter().enumerate() {
             let w = wheelset(i);
             let xi = p.wheelset_x(i);
             let alpha = p.curvature * xi; // tangent rotation of the wheelset frame
@@ -185,7 +229,6 @@ impl<R: Real> Model<R> {
                 body_moment[1] += -h * fb[0] - xi * fb[2];
                 body_moment[2] += xi * fb[1] - sb * fb[0];
             }
-            let contact = self.wheelset_contact(i, q, v);
             let m = p.wheelset_mass;
             let omega = p.frame_yaw_rate;
             let gyro = p.wheelset_spin_inertia * p.spin;
