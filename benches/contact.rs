@@ -1,6 +1,7 @@
 //! Evaluations per second of the contact kernels on one core: the reference FASTSIM (f64,
-//! default 64 x 400 grid) and the fixed-grid GPU kernel in f32 and f64 (dispatched: AVX where
-//! the CPU has it; portable: the baseline-target build).
+//! default 64 x 400 grid) and the fixed-grid GPU kernel in f32 and f64, one contact per call
+//! and four per call (dispatched: AVX-512VL or AVX where the CPU has it; portable: the
+//! baseline-target build).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use railstab::contact::simplified::{creep_forces_batch, creep_forces_portable};
@@ -32,49 +33,49 @@ fn contact() -> Contact {
     }
 }
 
-fn bench_simplified<R: Real>(
+/// Evaluations per second of `evaluate` over 1024 creepages on the typical patch.
+fn bench_kernel<R: Real>(
     c: &mut Criterion,
     name: &str,
-    kernel: fn(&Patch<R>, Creepage<R>) -> railstab::contact::Creep<R>,
+    evaluate: impl Fn(&Patch<R>, &[Creepage<R>]) -> R,
 ) {
     let contact = contact();
     let patch: Patch<R> = contact.patch(contact.coefficients().unwrap());
     let inputs = creepages::<R>(1024);
     let mut group = c.benchmark_group("contact");
     group.throughput(Throughput::Elements(inputs.len() as u64));
-    group.bench_function(name, |b| {
-        b.iter(|| {
-            let mut sum = R::zero();
-            for &cr in &inputs {
-                let f = kernel(black_box(&patch), black_box(cr));
-                sum += f.fx + f.fy + f.mz;
-            }
-            sum
-        })
-    });
+    group.bench_function(name, |b| b.iter(|| evaluate(&patch, &inputs)));
     group.finish();
 }
 
-/// The kernel on four contacts per call (as the model calls it: one per wheel).
-fn bench_batch<R: Real>(c: &mut Criterion, name: &str) {
-    let contact = contact();
-    let patch: Patch<R> = contact.patch(contact.coefficients().unwrap());
-    let inputs = creepages::<R>(1024);
-    let mut group = c.benchmark_group("contact");
-    group.throughput(Throughput::Elements(inputs.len() as u64));
-    group.bench_function(name, |b| {
-        b.iter(|| {
-            let mut sum = R::zero();
-            for four in inputs.chunks_exact(4) {
-                let creepages = [four[0], four[1], four[2], four[3]];
-                for f in creep_forces_batch(black_box(&[patch; 4]), black_box(&creepages)) {
-                    sum += f.fx + f.fy + f.mz;
-                }
-            }
-            sum
-        })
+/// One contact per call.
+fn bench_simplified<R: Real>(
+    c: &mut Criterion,
+    name: &str,
+    kernel: fn(&Patch<R>, Creepage<R>) -> railstab::contact::Creep<R>,
+) {
+    bench_kernel::<R>(c, name, |patch, inputs| {
+        let mut sum = R::zero();
+        for &cr in inputs {
+            let f = kernel(black_box(patch), black_box(cr));
+            sum += f.fx + f.fy + f.mz;
+        }
+        sum
     });
-    group.finish();
+}
+
+/// Four contacts per call (as the model calls it: one per wheel).
+fn bench_batch<R: Real>(c: &mut Criterion, name: &str) {
+    bench_kernel::<R>(c, name, |patch, inputs| {
+        let mut sum = R::zero();
+        for four in inputs.chunks_exact(4) {
+            let creepages = [four[0], four[1], four[2], four[3]];
+            for f in creep_forces_batch(black_box(&[*patch; 4]), black_box(&creepages)) {
+                sum += f.fx + f.fy + f.mz;
+            }
+        }
+        sum
+    });
 }
 
 fn bench_reference(c: &mut Criterion) {

@@ -2,8 +2,8 @@
 // `contact::simplified::creep_forces` (src/contact/simplified.rs; its module doc explains
 // the grid, the Richardson extrapolation and the dimensionless form). Same operations in
 // the same order: the CPU marches the 8 strips as vector lanes and interleaves the fine
-// and the coarse march cell by cell; a GPU thread marches each strip to its end, fine then
-// coarse, which is the same arithmetic per strip (each march is its own chain); the strip
+// and the coarse march cell by cell; a GPU thread marches each strip to its end, its fine
+// and coarse cells interleaved in the same order, which is the same arithmetic; the strip
 // contributions are then added in the CPU's order.
 // Host wrapper: src/ensemble/gpu/fastsim.rs.
 
@@ -25,6 +25,9 @@ const FS_SLOPE_CAP: f32 = 1e5;
 const FS_STRIPS: u32 = 8u;
 const FS_COARSE_CELLS: u32 = 10u;
 const FS_FINE_CELLS: u32 = 20u;
+// 1/n of both marches: abstract floats rounded to f32, as the CPU's `cells` forms them.
+const FS_COARSE_INV: f32 = 1.0 / 10.0;
+const FS_FINE_INV: f32 = 1.0 / 20.0;
 
 // Gauss-Legendre weights of the 4-point strip rule (A&S table 25.4).
 const FS_STRIP_WEIGHTS = array<f32, 4>(
@@ -96,7 +99,7 @@ fn fs_strip(k: FsScaled, j: u32, t_split: f32) -> FsStrip {
 }
 
 // Cell i of a march over n cells (`cells` in simplified.rs): centre s, 1 - s^2, the step's
-// midpoint and length, formed in f32 from the index as the CPU's table is.
+// midpoint and length, formed in f32 from the index exactly as the CPU's table is.
 struct FsCell {
     s: f32,
     room: f32,
@@ -104,15 +107,15 @@ struct FsCell {
     ds: f32,
 }
 
-fn fs_cell(n_cells: u32, i: u32) -> FsCell {
+fn fs_cell(n_cells: u32, inv: f32, i: u32) -> FsCell {
     let n = f32(n_cells);
     let index = f32(i);
-    let s = (n - 1.0 - 2.0 * index) / n;
-    var mid = (n - 2.0 * index) / n;
-    var ds = 2.0 / n;
+    let s = (n - 1.0 - 2.0 * index) * inv;
+    var mid = (n - 2.0 * index) * inv;
+    var ds = 2.0 * inv;
     if (i == 0u) {
-        mid = (2.0 * n - 1.0) / (2.0 * n);
-        ds = 1.0 / n;
+        mid = (2.0 * n - 1.0) * (0.5 * inv);
+        ds = inv;
     }
     return FsCell(s, 1.0 - s * s, mid, ds);
 }
@@ -135,13 +138,13 @@ fn fs_marches(st: FsStrip, ky: f32) -> vec3<f32> {
     var coarse = vec2<f32>(0.0);
     var d = vec3<f32>(0.0);
     for (var i = 0u; i < FS_COARSE_CELLS; i++) {
-        let c0 = fs_cell(FS_FINE_CELLS, 2u * i);
+        let c0 = fs_cell(FS_FINE_CELLS, FS_FINE_INV, 2u * i);
         fine = fs_step(st, ky, c0, fine);
         d = vec3<f32>(d.x + fine.x, d.y + fine.y, d.z + c0.s * fine.y);
-        let c1 = fs_cell(FS_COARSE_CELLS, i);
+        let c1 = fs_cell(FS_COARSE_CELLS, FS_COARSE_INV, i);
         coarse = fs_step(st, ky, c1, coarse);
         d = vec3<f32>(d.x - coarse.x, d.y - coarse.y, d.z - c1.s * coarse.y);
-        let c2 = fs_cell(FS_FINE_CELLS, 2u * i + 1u);
+        let c2 = fs_cell(FS_FINE_CELLS, FS_FINE_INV, 2u * i + 1u);
         fine = fs_step(st, ky, c2, fine);
         d = vec3<f32>(d.x + fine.x, d.y + fine.y, d.z + c2.s * fine.y);
     }
@@ -152,7 +155,7 @@ fn fs_marches(st: FsStrip, ky: f32) -> vec3<f32> {
 fn creep_forces(pt: Patch, xi: f32, eta: f32, phi: f32) -> vec3<f32> {
     let k = fs_scaled(pt, xi, eta, phi);
     let t_split = fs_split_point(-k.kx, k.ks_y, 1.0);
-    let h = 2.0 / f32(FS_COARSE_CELLS);
+    let h = 2.0 * FS_COARSE_INV;
     var fx = 0.0;
     var fy = 0.0;
     var mz = 0.0;

@@ -47,8 +47,10 @@
 //!   [`creep_forces_batch`] interleaves the chains of several contacts (the model's four
 //!   wheels), which keeps the vector units busy while each chain waits on its square root
 //!   and division.
-//! * The cell geometry ([`Cell`]) is a table of f32 numbers formed in f32 exactly as the
-//!   WGSL twin forms them from the cell index; the f64 kernel uses the same numbers.
+//! * The cell geometry ([`Cell`]) is a table of f32 numbers (the f64 kernel uses the same
+//!   numbers), formed by f32 multiplications of exact integers with `1/n` exactly as the
+//!   WGSL twin forms them from the cell index (`fs_cell`): no division, so any GPU whose
+//!   multiplication is correctly rounded forms the same numbers.
 //! * [`creep_forces`] and [`creep_forces_batch`] run the code compiled for AVX where the CPU
 //!   has it (detected once at run time, no global target flags); results are bitwise those
 //!   of [`creep_forces_portable`] (test `dispatched_and_portable_paths_agree_bitwise`).
@@ -110,8 +112,7 @@ const fn strip_layout() -> [[f64; 6]; STRIPS] {
 }
 
 /// One cell of a march over `n` cells, in the strip coordinate `s` (`+1` the leading edge,
-/// `-1` the trailing edge): all f32 numbers, formed in f32 from the cell index as the WGSL
-/// twin forms them (`fs_cell`).
+/// `-1` the trailing edge): all f32 numbers, formed in f32 as the WGSL twin forms them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Cell {
     /// Cell centre `(n - 1 - 2i) / n`, where the traction is taken.
@@ -126,6 +127,9 @@ struct Cell {
 
 const fn cells<const N: usize>() -> [Cell; N] {
     let n = N as f32;
+    // 1/n formed in f64 and rounded, as WGSL forms the abstract-float constant `1.0 / n`;
+    // the rest are f32 products of exact integers with it (correctly rounded everywhere).
+    let inv = (1.0 / N as f64) as f32;
     let mut out = [Cell {
         s: 0.0,
         room: 0.0,
@@ -135,11 +139,11 @@ const fn cells<const N: usize>() -> [Cell; N] {
     let mut i = 0;
     while i < N {
         let index = i as f32;
-        let s = (n - 1.0 - 2.0 * index) / n;
+        let s = (n - 1.0 - 2.0 * index) * inv;
         let (mid, ds) = if i == 0 {
-            ((2.0 * n - 1.0) / (2.0 * n), 1.0 / n)
+            ((2.0 * n - 1.0) * (0.5 * inv), inv)
         } else {
-            ((n - 2.0 * index) / n, 2.0 / n)
+            ((n - 2.0 * index) * inv, 2.0 * inv)
         };
         out[i] = Cell {
             s,
