@@ -1,6 +1,6 @@
 //! The GPU-ready FASTSIM kernel: Kalker's strip algorithm on a fixed grid of 8 strips, each
 //! marched twice (10 and 20 cells) and Richardson-extrapolated. No allocation, no
-//! data-dependent loop counts, selects instead of branches, only `+ - * /`, `sqrt`, `min`,
+//! data-dependent loop counts, selects instead of branches, only `+ - * /`, `sqrt` and
 //! `max`; written once, generic over [`Real`], so the CPU f32 path runs exactly what the
 //! WGSL shader (`shaders/fastsim.wgsl`) runs.
 //!
@@ -47,13 +47,20 @@
 //!   [`creep_forces_batch`] interleaves the chains of several contacts (the model's four
 //!   wheels), which keeps the vector units busy while each chain waits on its square root
 //!   and division.
-//! * The cell geometry ([`Cell`]) is a table of f32 numbers (the f64 kernel uses the same
+//! * The cell geometry (`Cell`) is a table of f32 numbers (the f64 kernel uses the same
 //!   numbers), formed by f32 multiplications of exact integers with `1/n` exactly as the
 //!   WGSL twin forms them from the cell index (`fs_cell`): no division, so any GPU whose
 //!   multiplication is correctly rounded forms the same numbers.
-//! * [`creep_forces`] and [`creep_forces_batch`] run the code compiled for AVX where the CPU
-//!   has it (detected once at run time, no global target flags); results are bitwise those
-//!   of [`creep_forces_portable`] (test `dispatched_and_portable_paths_agree_bitwise`).
+//! * [`creep_forces`] and [`creep_forces_batch`] run the code compiled for AVX-512VL (its 32
+//!   vector registers hold a batch's interleaved marches; still 8-lane operations) or AVX
+//!   where the CPU has them (detected once at run time, no global target flags); results
+//!   are bitwise those of [`creep_forces_portable`] (test
+//!   `dispatched_and_portable_paths_agree_bitwise`).
+//! * Measured (`benches/contact.rs`, one core of a 2-core CI-class VM, Xeon with AVX-512):
+//!   f32 7.1 M evaluations/s in batches of 4 (AVX build: 6.0 M/s), 2.7 M/s one per call;
+//!   f64 2.4 M/s and 1.6 M/s. The previous kernel (8 x 12 Gauss points with an exact
+//!   slip-direction relaxation, ~124 vector instructions per point) gave 3.1 M/s at 2.1% of
+//!   mu N.
 
 // Lane loops `for j in 0..STRIPS` index several arrays in step, as the WGSL twin does.
 #![allow(clippy::needless_range_loop)]
