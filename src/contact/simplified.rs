@@ -22,8 +22,10 @@
 //!   `a sqrt(1 - y^2/b^2)`.
 //! * **Cells**: `n` equal cells along each strip, the traction taken at the cell centres and
 //!   integrated by the midpoint rule; the stick slope of each step is taken at the step's
-//!   midpoint, so in full adhesion the centre tractions are exact and Kalker's linear
-//!   theory is reproduced whatever `n`.
+//!   midpoint, so in full adhesion the centre tractions are exact, and so is the linear
+//!   theory in xi and eta (tractions linear along the strip) whatever `n`. The linear spin
+//!   traction is quadratic along the strip: the midpoint rule's `h^2` error, which the
+//!   extrapolation below doubles, leaves the linear spin force 0.28% low.
 //! * **Richardson extrapolation**: FASTSIM's error is first order in the cell length (where
 //!   spin turns the rigid slip, the slip direction of a cell lags it by about half a cell),
 //!   so each strip is marched with [`COARSE_CELLS`] and with [`FINE_CELLS`] = 2 x that and
@@ -49,13 +51,15 @@
 //!   and division.
 //! * The cell geometry (`Cell`) is a table of f32 numbers (the f64 kernel uses the same
 //!   numbers), formed by f32 multiplications of exact integers with `1/n` exactly as the
-//!   WGSL twin forms them from the cell index (`fs_cell`): no division, so any GPU whose
-//!   multiplication is correctly rounded forms the same numbers.
+//!   WGSL twin forms them from the cell index (`fs_cell`), without division. On lavapipe
+//!   the twin is bitwise equal (test); a hardware driver may fuse multiply-adds (naga
+//!   marks none as exact) and WGSL's division is 2.5 ULP accurate, so there the results
+//!   agree to rounding (the test's 1e-5 mu N).
 //! * [`creep_forces`] and [`creep_forces_batch`] run the code compiled for AVX-512VL (its 32
 //!   vector registers hold a batch's interleaved marches; still 8-lane operations) or AVX
 //!   where the CPU has them (detected once at run time, no global target flags); results
 //!   are bitwise those of [`creep_forces_portable`] (test
-//!   `dispatched_and_portable_paths_agree_bitwise`).
+//!   `every_build_and_batching_agree_bitwise`).
 //! * Measured (`benches/contact.rs`, one core of a 2-core CI-class VM, Xeon with AVX-512):
 //!   f32 7.1 M evaluations/s in batches of 4 (AVX build: 6.0 M/s), 2.7 M/s one per call;
 //!   f64 2.4 M/s and 1.6 M/s. The previous kernel (8 x 12 Gauss points with an exact
@@ -439,7 +443,7 @@ pub fn creep_forces_batch<R: Real, const N: usize>(
 ) -> [Creep<R>; N] {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx512vl") {
+        if avx512_available() {
             // SAFETY: the CPU supports AVX-512 F and VL, checked just above.
             return unsafe { creep_forces_avx512(patches, creepages) };
         }
@@ -464,6 +468,13 @@ fn creep_forces_avx<R: Real, const N: usize>(
     creepages: &[Creepage<R>; N],
 ) -> [Creep<R>; N] {
     kernel(patches, creepages)
+}
+
+/// Whether the CPU has what [`creep_forces_avx512`] is compiled for.
+#[cfg(target_arch = "x86_64")]
+fn avx512_available() -> bool {
+    std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512vl")
 }
 
 /// The AVX build with AVX-512VL's 32 vector registers (still 8-lane operations): the
@@ -565,42 +576,63 @@ mod tests {
         }
     }
 
-    /// The dispatched path (AVX where the CPU has it) runs the portable code's operations
-    /// lane by lane: bitwise equal results.
-    #[test]
-    fn dispatched_and_portable_paths_agree_bitwise() {
-        for ratio in [0.2, 1.0, 5.0] {
-            let (p64, p32) = (
-                tread_patch::<f64>(ratio, 2.8e4),
-                tread_patch::<f32>(ratio, 2.8e4),
-            );
-            for c in creepage_grid() {
-                assert_eq!(
-                    creep_forces(&p64, c),
-                    creep_forces_portable(&p64, c),
-                    "{c:?}"
-                );
-                let c32 = cast(c);
-                assert_eq!(creep_forces(&p32, c32), creep_forces_portable(&p32, c32));
+    /// One compiled build of the kernel for a single contact.
+    #[cfg(target_arch = "x86_64")]
+    type SingleBuild<R> = unsafe fn(&[Patch<R>; 1], &[Creepage<R>; 1]) -> [Creep<R>; 1];
+
+    /// Every build the CPU can run (AVX-512VL, AVX, the baseline) and the dispatched path
+    /// give bitwise the baseline build's forces, one contact per call and four.
+    fn assert_builds_agree<R: Real>(patches: &[Patch<R>; 4], creepages: &[Creepage<R>; 4]) {
+        let portable: [Creep<R>; 4] =
+            std::array::from_fn(|c| creep_forces_portable(&patches[c], creepages[c]));
+        let mut builds: Vec<(&str, [Creep<R>; 4])> = vec![
+            ("dispatched batch", creep_forces_batch(patches, creepages)),
+            (
+                "dispatched single",
+                std::array::from_fn(|c| creep_forces(&patches[c], creepages[c])),
+            ),
+        ];
+        #[cfg(target_arch = "x86_64")]
+        {
+            let single = |f: SingleBuild<R>| {
+                std::array::from_fn(|c| {
+                    // SAFETY: called only where the CPU has the build's features.
+                    let [creep] = unsafe { f(&[patches[c]], &[creepages[c]]) };
+                    creep
+                })
+            };
+            if std::arch::is_x86_feature_detected!("avx") {
+                // SAFETY: the CPU supports AVX.
+                builds.push(("avx batch", unsafe { creep_forces_avx(patches, creepages) }));
+                builds.push(("avx single", single(creep_forces_avx)));
             }
+            if avx512_available() {
+                // SAFETY: the CPU supports AVX-512 F and VL.
+                builds.push(("avx512 batch", unsafe {
+                    creep_forces_avx512(patches, creepages)
+                }));
+                builds.push(("avx512 single", single(creep_forces_avx512)));
+            }
+        }
+        for (name, forces) in builds {
+            assert_eq!(forces, portable, "{name}: {creepages:?}");
         }
     }
 
-    /// A batch call gives each contact bitwise what a single call gives.
     #[test]
-    fn batch_equals_single_calls_bitwise() {
-        let patches = [
-            tread_patch::<f32>(0.2, 2.8e4),
-            tread_patch::<f32>(1.0, 1.0e4),
-            tread_patch::<f32>(5.0, 4.0e4),
-            tread_patch::<f32>(1.0, 0.0),
-        ];
+    fn every_build_and_batching_agree_bitwise() {
         let grid = creepage_grid();
-        for chunk in grid.chunks_exact(4) {
-            let creepages = [chunk[0], chunk[1], chunk[2], chunk[3]].map(cast);
-            let batch = creep_forces_batch(&patches, &creepages);
-            for c in 0..4 {
-                assert_eq!(batch[c], creep_forces(&patches[c], creepages[c]));
+        let loads = [2.8e4, 1.0e4, 4.0e4, 0.0];
+        let ratios = [0.2, 1.0, 5.0, 2.0];
+        for shift in 0..4 {
+            let p64: [Patch<f64>; 4] =
+                std::array::from_fn(|c| tread_patch(ratios[c], loads[(c + shift) % 4]));
+            let p32: [Patch<f32>; 4] =
+                std::array::from_fn(|c| tread_patch(ratios[c], loads[(c + shift) % 4]));
+            for chunk in grid.chunks_exact(4) {
+                let c64 = [chunk[0], chunk[1], chunk[2], chunk[3]];
+                assert_builds_agree(&p64, &c64);
+                assert_builds_agree(&p32, &c64.map(cast));
             }
         }
     }

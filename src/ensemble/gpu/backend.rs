@@ -62,7 +62,7 @@ pub struct GpuStats {
 /// RK4 steps per dispatch on a software (CPU-type) adapter. Mesa's llvmpipe (lavapipe)
 /// ends every loop of an invocation once the invocation has run 65 535 loop iterations in
 /// all (gallivm's loop limiter, counted over nested loops), silently. One RK4 step runs
-/// about 1 800 (4 right-hand sides, 4 FASTSIM calls of 8 strips x 10 interleaved cell
+/// about 1 700 (4 right-hand sides, 4 FASTSIM calls of 8 strips x 10 interleaved cell
 /// steps each), so a dispatch must stay well below 36 steps there: 16 leaves room for the
 /// sample-time checks.
 pub const SOFTWARE_MAX_STEPS_PER_DISPATCH: u32 = 16;

@@ -182,49 +182,85 @@ fn wgsl_record_matches_rust_record_on_every_early_stop_path() {
     }
 }
 
+/// The WGSL kernel against the Rust f32 kernel: bitwise on a software adapter (lavapipe's
+/// IEEE arithmetic, no fused multiply-adds), within 1e-5 mu N (fx, fy) and 1e-5 mu N sqrt(ab)
+/// (mz) on hardware, where the driver may fuse multiply-adds and WGSL's division is only
+/// 2.5 ULP accurate. Inputs: three patches, four loads (none, tiny, typical, heavy), a
+/// creepage and spin grid, degenerate patches and huge creepages.
 #[test]
 fn wgsl_fastsim_matches_rust_kernel_on_creepage_grid() {
     let Some(ctx) = gpu() else { return };
     let mut inputs = Vec::new();
     let creeps = [-3e-2f32, -4e-3, -1e-3, -2e-4, 0.0, 1e-4, 6e-4, 2e-3, 1e-2];
     let spins = [-4.0f32, -0.5, 0.0, 0.3, 2.0];
-    for (a, b, c11, c22, c23) in [
-        (6e-3f32, 4e-3f32, 4.4f32, 3.8f32, 1.6f32),
-        (3e-3, 8e-3, 3.6, 3.1, 0.9),
-        (9e-3, 2e-3, 5.8, 5.2, 3.3),
+    let patch = |a: f32, b: f32, mu_n: f32, (c11, c22, c23): (f32, f32, f32)| Patch {
+        a,
+        b,
+        mu_n,
+        g: 8e10,
+        c11,
+        c22,
+        c23,
+    };
+    for (a, b, coefficients) in [
+        (6e-3f32, 4e-3f32, (4.4f32, 3.8f32, 1.6f32)),
+        (3e-3, 8e-3, (3.6, 3.1, 0.9)),
+        (9e-3, 2e-3, (5.8, 5.2, 3.3)),
     ] {
-        for &xi in &creeps {
-            for &eta in &creeps {
-                for &phi in &spins {
-                    let patch = Patch {
-                        a,
-                        b,
-                        mu_n: 2.4e4,
-                        g: 8e10,
-                        c11,
-                        c22,
-                        c23,
-                    };
-                    inputs.push((patch, Creepage { xi, eta, phi }));
+        for mu_n in [2.4e4f32, 0.0, 1e-3, 9e4] {
+            for &xi in &creeps {
+                for &eta in &creeps {
+                    for &phi in &spins {
+                        inputs.push((patch(a, b, mu_n, coefficients), Creepage { xi, eta, phi }));
+                    }
                 }
             }
         }
     }
+    let huge = [-1e20f32, 1e20];
+    for p in [
+        patch(0.0, 0.0, 2.4e4, (4.0, 4.0, 1.5)),
+        patch(5e-3, 5e-3, 2.4e4, (4.0, 4.0, 1.5)),
+    ] {
+        for &xi in &huge {
+            for &eta in &huge {
+                inputs.push((p, Creepage { xi, eta, phi: 3.0 }));
+            }
+        }
+    }
     let gpu = probe::creep(ctx, &inputs).unwrap();
+    let software = ctx.adapter.info.device_type == wgpu::DeviceType::Cpu;
     let mut worst = 0.0f64;
     for ((patch, c), g) in inputs.iter().zip(&gpu) {
         let cpu = creep_forces(patch, *c);
-        let mu_n = patch.mu_n as f64;
+        assert!(
+            g.fx.is_finite() && g.fy.is_finite() && g.mz.is_finite(),
+            "{patch:?} {c:?}: gpu {g:?}"
+        );
+        if software {
+            assert_eq!(
+                [cpu.fx, cpu.fy, cpu.mz].map(f32::to_bits),
+                [g.fx, g.fy, g.mz].map(f32::to_bits),
+                "{patch:?} {c:?}: cpu {cpu:?} gpu {g:?}"
+            );
+        }
+        let mu_n = (patch.mu_n as f64).max(1e-30);
+        let arm = ((patch.a * patch.b) as f64).sqrt().max(1e-30);
         let d = ((cpu.fx - g.fx) as f64)
             .abs()
             .max(((cpu.fy - g.fy) as f64).abs())
+            .max(((cpu.mz - g.mz) as f64).abs() / arm)
             / mu_n;
-        assert!(d.is_finite(), "{c:?}: cpu {cpu:?} gpu {g:?}");
         worst = worst.max(d);
     }
     eprintln!(
-        "FASTSIM parity: max |dF| / mu N = {worst:.3e} over {} inputs",
-        inputs.len()
+        "FASTSIM parity: max |dF| / mu N = {worst:.3e} over {} inputs ({})",
+        inputs.len(),
+        if software {
+            "bitwise checked"
+        } else {
+            "hardware"
+        }
     );
     assert!(worst <= 1e-5, "{worst}");
 }
