@@ -425,11 +425,12 @@ fn kernel<R: Real, const N: usize>(
 }
 
 /// Creep forces by the fixed-grid FASTSIM. Finite for finite inputs (f32: creepages below
-/// ~1e25); `mu_n <= 0` or a vanishing patch gives zero forces.
+/// ~1e25); `mu_n <= 0` gives zero forces, a vanishing patch (semi-axes floored at
+/// [`MIN_SEMI_AXIS`]) negligible ones (~1e-9 N).
 ///
-/// On x86_64 CPUs with AVX the same code is run compiled for AVX (detected once at run
-/// time; the lanes do the same IEEE operations in the same order, so the results are
-/// bitwise those of [`creep_forces_portable`]).
+/// On x86_64 CPUs with AVX-512VL or AVX the same code is run compiled for them (detected
+/// once at run time; the lanes do the same IEEE operations in the same order, so the
+/// results are bitwise those of [`creep_forces_portable`]).
 pub fn creep_forces<R: Real>(patch: &Patch<R>, creepage: Creepage<R>) -> Creep<R> {
     let [creep] = creep_forces_batch(&[*patch], &[creepage]);
     creep
