@@ -127,7 +127,7 @@ fn fs_step(st: FsStrip, ky: f32, cell: FsCell, p: vec2<f32>) -> vec2<f32> {
     let ty = p.y - step * (ky + st.spin_s * cell.mid);
     let size = sqrt(tx * tx + ty * ty);
     let limit = st.bound * cell.room;
-    let f = limit / max(max(size, limit), FS_TINY);
+    let f = limit / max(size, max(limit, FS_TINY));
     return vec2<f32>(tx * f, ty * f);
 }
 
