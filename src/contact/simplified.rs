@@ -63,9 +63,9 @@
 //! * Measured (`benches/contact.rs`, one core of a 2-core CI-class VM, Xeon with AVX-512):
 //!   f32 7.2 M evaluations/s in batches of 4 (AVX build: 6.5 M/s), 2.9 M/s one per call;
 //!   f64 2.3 M/s and 1.6 M/s (the bound's floor is taken off the chain: `max(size,
-//!   max(limit, tiny))`, the same value as `max(max(size, limit), tiny)`, 5-8% faster). The previous kernel (8 x 12 Gauss points with an exact
-//!   slip-direction relaxation, ~124 vector instructions per point) gave 3.1 M/s at 2.1% of
-//!   mu N.
+//!   max(limit, tiny))`, the same value as `max(max(size, limit), tiny)`, 5-8% faster).
+//!   The previous kernel (8 x 12 Gauss points with an exact slip-direction relaxation,
+//!   ~124 vector instructions per point) gave 3.1 M/s at 2.1% of mu N.
 
 // Lane loops `for j in 0..STRIPS` index several arrays in step, as the WGSL twin does.
 #![allow(clippy::needless_range_loop)]
@@ -83,7 +83,7 @@ pub const COARSE_CELLS: usize = 10;
 pub const FINE_CELLS: usize = 2 * COARSE_CELLS;
 
 /// Smallest semi-axis the kernel works with [m]: a patch of zero size (no contact) then
-/// gives finite, zero forces.
+/// gives finite, negligible forces (zero without load).
 pub const MIN_SEMI_AXIS: f64 = 1e-9;
 
 /// Gauss-Legendre nodes on [-1, 1], descending, and weights (A&S table 25.4).

@@ -2,7 +2,7 @@
 //! accelerations of all 21 DOFs. See the module doc of [`crate::model`] for the DOF list.
 
 use super::params::Params;
-use super::table::{ModelTable, TableSample};
+use super::table::{ModelTable, TableSample, WheelEntry};
 use super::*;
 use crate::contact::{creep_forces_batch, load_from_approach, Creepage, Patch};
 use crate::Real;
@@ -51,10 +51,8 @@ struct WheelInput<R> {
     normal: R,
     /// Sine and cosine of the contact angle.
     sin_cos: (R, R),
-    arm: R,
-    rolling_radius: R,
-    lead: R,
-    contact_angle: R,
+    /// The wheel's contact-table entry (contact angle, arm, rolling radius, lead).
+    wheel: WheelEntry<R>,
 }
 
 /// Side sign: +1 left, −1 right.
@@ -112,10 +110,7 @@ impl<R: Real> Model<R> {
                 creepage: Creepage { xi, eta, phi },
                 normal,
                 sin_cos: (s, c),
-                arm: e.arm,
-                rolling_radius: e.rolling_radius,
-                lead: e.lead,
-                contact_angle: e.contact_angle,
+                wheel: e,
             }
         })
     }
@@ -134,7 +129,7 @@ impl<R: Real> Model<R> {
             let (i, j) = (n / 2, n % 2);
             let sigma: R = side(j);
             let (s, c) = input.sin_cos;
-            let normal = input.normal;
+            let (normal, e) = (input.normal, &input.wheel);
             // Contact frame: normal n = (0, −σ s, c), lateral t = (0, c, σ s).
             let fx = creep.fx;
             let fy = creep.fy * c - sigma * normal * s;
@@ -143,12 +138,12 @@ impl<R: Real> Model<R> {
             ws.force[0] += fx;
             ws.force[1] += fy;
             ws.force[2] += fz;
-            ws.roll_moment += sigma * input.arm * fz + input.rolling_radius * fy;
-            ws.yaw_moment += input.lead * fy - sigma * input.arm * fx + c * creep.mz;
+            ws.roll_moment += sigma * e.arm * fz + e.rolling_radius * fy;
+            ws.yaw_moment += e.lead * fy - sigma * e.arm * fx + c * creep.mz;
             ws.wheels[j] = WheelReport {
                 normal,
                 force: [fx, fy, fz],
-                contact_angle: input.contact_angle,
+                contact_angle: e.contact_angle,
                 creepage: [input.creepage.xi, input.creepage.eta, input.creepage.phi],
             };
         }
