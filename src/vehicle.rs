@@ -146,6 +146,9 @@ pub struct ContactMaterial {
     pub shear_modulus_pa: f64,
     /// ν, dimensionless.
     pub poisson_ratio: f64,
+    /// Normal-contact model of the contact tables: `elastic` (default) or `rigid`.
+    #[serde(default)]
+    pub contact_model: crate::contact::ContactModel,
 }
 
 /// Constants of the surroundings.

@@ -2,9 +2,12 @@
 //! them as CSV (one row per yaw and lateral shift) and, optionally, an SVG overview.
 
 use super::pair::PairArgs;
+use crate::contact::{ContactModel, Material};
 use crate::error::InputError;
-use crate::geometry::{ContactTables, RollModel, TableGrid};
+use crate::geometry::{ContactTables, ElasticSettings, ElasticWheel, RollModel, TableGrid};
 use crate::report::{svg, Panel, Series, Style};
+use crate::simulate::static_wheel_load;
+use crate::vehicle::Vehicle;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -31,6 +34,14 @@ pub struct TablesArgs {
     /// Also write an SVG of Δr, contact angles and contact positions against y_rel.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Normal contact: `elastic` (Kik–Piotrowski, every loaded patch; the CSV gains the
+    /// elastic and patch columns and the plot shows both) or `rigid` (one point per wheel).
+    #[arg(long, value_enum, default_value_t = ContactModel::Elastic)]
+    pub contact: ContactModel,
+    /// Vertical wheel load the elastic tables are built for [N] (default: HSFV1's static
+    /// wheel load, 85 307 N).
+    #[arg(long, allow_negative_numbers = true)]
+    pub wheel_load: Option<f64>,
 }
 
 pub fn run(args: &TablesArgs) -> anyhow::Result<()> {
@@ -40,7 +51,26 @@ pub fn run(args: &TablesArgs) -> anyhow::Result<()> {
         return Err(InputError::parameter("--yaw-count", 0, "need at least one yaw angle").into());
     }
     let pair = args.pair.pair(RollModel::Rigid)?;
-    let tables = ContactTables::build(&pair, &grid)?;
+    let tables = match args.contact {
+        ContactModel::Rigid => ContactTables::build(&pair, &grid)?,
+        ContactModel::Elastic => {
+            let vehicle = Vehicle::hsfv1();
+            let load = args
+                .wheel_load
+                .unwrap_or_else(|| static_wheel_load(&vehicle));
+            if !(load.is_finite() && load > 0.0 && load <= 1e6) {
+                return Err(InputError::parameter(
+                    "--wheel-load",
+                    load,
+                    "expected a vertical wheel load in (0, 1e6] N",
+                )
+                .into());
+            }
+            let c = &vehicle.contact;
+            let material = Material::from_shear_modulus(c.shear_modulus_pa, c.poisson_ratio);
+            ContactTables::build_elastic(&pair, &grid, &ElasticSettings::new(material, load))?
+        }
+    };
     let file = std::fs::File::create(&args.output).map_err(|e| InputError::io(&args.output, e))?;
     crate::report::tables::write_csv(&tables, std::io::BufWriter::new(file))?;
     eprintln!(
@@ -70,6 +100,17 @@ fn overview(tables: &ContactTables) -> Vec<Panel> {
             Style::Line,
         )
     };
+    // An elastic series when the tables carry the elastic contact, none otherwise.
+    let elastic = |f: &dyn Fn(&[ElasticWheel; 2]) -> f64, label: &str| -> Vec<Series> {
+        if !tables.is_elastic() {
+            return Vec::new();
+        }
+        let points = rows
+            .iter()
+            .filter_map(|(y, e)| e.elastic.as_ref().map(|w| (*y, f(w))))
+            .collect();
+        vec![Series::new(label, points, Style::Line)]
+    };
     let title = format!("{} on {}", tables.wheel_name, tables.rail_name);
     vec![
         Panel::new(
@@ -77,25 +118,45 @@ fn overview(tables: &ContactTables) -> Vec<Panel> {
             "y_rel [mm]",
             "Δr [mm]",
         )
-        .with(series("Δr = r_left − r_right", &|e| {
-            e.contact.delta_r() * 1e3
-        })),
+        .with(series("Δr rigid", &|e| e.contact.delta_r() * 1e3))
+        .with_all(elastic(
+            &|w| w[0].contact.rolling_radius * 1e3 - w[1].contact.rolling_radius * 1e3,
+            "Δr elastic",
+        )),
         Panel::new("Contact angles", "y_rel [mm]", "contact angle [rad]")
-            .with(series("left", &|e| e.contact.left.contact_angle))
-            .with(series("right", &|e| e.contact.right.contact_angle)),
+            .with(series("left rigid", &|e| e.contact.left.contact_angle))
+            .with(series("right rigid", &|e| e.contact.right.contact_angle))
+            .with_all(elastic(&|w| w[0].contact.contact_angle, "left elastic"))
+            .with_all(elastic(&|w| w[1].contact.contact_angle, "right elastic")),
         Panel::new(
             "Contact position on the wheel",
             "y_rel [mm]",
             "y on wheel profile [mm]",
         )
-        .with(series("left", &|e| e.contact.left.y_wheel * 1e3))
-        .with(series("right", &|e| e.contact.right.y_wheel * 1e3)),
+        .with(series("left rigid", &|e| e.contact.left.y_wheel * 1e3))
+        .with(series("right rigid", &|e| e.contact.right.y_wheel * 1e3))
+        .with_all(elastic(
+            &|w| w[0].contact.y_wheel * 1e3,
+            "left elastic (load centre)",
+        ))
+        .with_all(elastic(
+            &|w| w[1].contact.y_wheel * 1e3,
+            "right elastic (load centre)",
+        )),
         Panel::new(
             "Contact position on the rail",
             "y_rel [mm]",
             "y on rail profile [mm]",
         )
-        .with(series("left", &|e| e.contact.left.y_rail * 1e3))
-        .with(series("right", &|e| e.contact.right.y_rail * 1e3)),
+        .with(series("left rigid", &|e| e.contact.left.y_rail * 1e3))
+        .with(series("right rigid", &|e| e.contact.right.y_rail * 1e3))
+        .with_all(elastic(
+            &|w| w[0].contact.y_rail * 1e3,
+            "left elastic (load centre)",
+        ))
+        .with_all(elastic(
+            &|w| w[1].contact.y_rail * 1e3,
+            "right elastic (load centre)",
+        )),
     ]
 }

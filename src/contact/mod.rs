@@ -23,10 +23,42 @@
 //!
 //! Semi-axes: `a` along `x` (rolling direction), `b` along `y`; SI units throughout.
 
+pub mod elastic;
 pub mod fastsim;
 pub mod hertz;
 pub mod kalker;
 pub mod simplified;
+
+/// Which normal-contact model the contact tables are built with.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum ContactModel {
+    /// Kik–Piotrowski virtual penetration: every loaded patch under the static wheel load
+    /// ([`elastic`], `geometry::elastic`); the default for dynamics.
+    #[default]
+    Elastic,
+    /// Rigid single-point contact (minimum gap) with a Hertz ellipse; EN 15302's convention.
+    Rigid,
+}
+
+impl std::fmt::Display for ContactModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            ContactModel::Elastic => "elastic",
+            ContactModel::Rigid => "rigid",
+        })
+    }
+}
 
 pub use fastsim::{fastsim, Contact, FastsimConfig, FastsimResult, TractionBound};
 pub use hertz::{hertz_shape, load_from_approach, HertzEllipse, HertzShape, Material};

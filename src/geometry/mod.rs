@@ -14,11 +14,13 @@
 //! radius, contact angle and contact position; see `tests/geometry.rs`).
 
 pub mod conicity;
+pub mod elastic;
 pub mod layout;
 pub mod search;
 pub mod tables;
 
 pub use conicity::{delta_r_function, equivalent_conicity, ConicityError};
+pub use elastic::{ElasticSettings, ElasticWheel, PatchSummary};
 pub use layout::{ContactPair, RollModel, TrackLayout, WheelSide};
 pub use search::{ContactSolution, SecondContact, WheelContact};
 pub use tables::{ContactTables, TableEntry, TableGrid};

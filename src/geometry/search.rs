@@ -341,3 +341,42 @@ fn rail_profile_y(rail: &PlacedRail, s_out: f64) -> f64 {
     let (sin, cos) = rail.inclination.sin_cos();
     s_rot * cos + z_rot * sin
 }
+
+/// One slice of a wheel at a pose, for the elastic contact: its vertical gap to the rail and
+/// its contact description (as if it were the contact point).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelSlice {
+    /// Vertical gap to the rail [m] (may be negative: the pose's common gap is not removed).
+    pub gap: f64,
+    /// Slope of the wheel profile there (`dz/dy` in the wheel's own outward frame).
+    pub profile_slope: f64,
+    pub contact: WheelContact,
+}
+
+impl ContactPair {
+    /// The slices of one wheel every `stride` profile samples at the pose (`y_rel`, `yaw`,
+    /// `roll`), in profile order; `None` where a slice does not land on the rail.
+    pub fn wheel_slices(
+        &self,
+        side: WheelSide,
+        y_rel: f64,
+        yaw: f64,
+        roll: f64,
+        stride: usize,
+    ) -> Vec<Option<WheelSlice>> {
+        let pose = Pose::new(y_rel, yaw, roll);
+        let wheel = self.wheel(side);
+        let rail = self.rail(side);
+        (0..wheel.curve.z.len())
+            .step_by(stride.max(1))
+            .map(|i| {
+                let s = wheel.curve.start + i as f64 * SAMPLE_STEP;
+                probe(wheel, rail, side, pose, s).map(|p| WheelSlice {
+                    gap: p.gap,
+                    profile_slope: wheel.curve.eval(s).1,
+                    contact: self.describe(side, pose, &p),
+                })
+            })
+            .collect()
+    }
+}

@@ -2,6 +2,7 @@
 //! yaw angles, built once per profile pair and interpolated linearly in `y_rel` and yaw by the
 //! model.
 
+use super::elastic::{elastic_wheelset, ElasticSettings, ElasticWheel};
 use super::layout::ContactPair;
 use super::search::{ContactSolution, GeometryError, WheelContact};
 use crate::error::InputError;
@@ -95,6 +96,9 @@ pub struct TableEntry {
     pub contact: ContactSolution,
     /// Rise of the axle centre relative to the centred, unyawed wheelset [m].
     pub z_shift: f64,
+    /// The elastic contact of both wheels `[left, right]` under the static wheel load, when
+    /// the tables were built elastic ([`ContactTables::build_elastic`]).
+    pub elastic: Option<[ElasticWheel; 2]>,
 }
 
 /// Contact tables of one wheel/rail pair.
@@ -123,6 +127,35 @@ impl ContactTables {
             rail_name: pair.rail_name.clone(),
             entries: rows?.into_iter().flatten().collect(),
         })
+    }
+
+    /// The rigid tables plus, at every entry, the elastic contact of both wheels under
+    /// `settings.wheel_load` (Kik–Piotrowski, see [`super::elastic`]).
+    pub fn build_elastic(
+        pair: &ContactPair,
+        grid: &TableGrid,
+        settings: &ElasticSettings,
+    ) -> Result<ContactTables, GeometryError> {
+        let mut tables = ContactTables::build(pair, grid)?;
+        let y_count = grid.y_count;
+        let elastic: Result<Vec<[ElasticWheel; 2]>, GeometryError> = tables
+            .entries
+            .par_iter()
+            .enumerate()
+            .map(|(n, e)| {
+                let (k, i) = (n / y_count, n % y_count);
+                elastic_wheelset(pair, &e.contact, grid.y(i), grid.yaws[k], settings)
+            })
+            .collect();
+        for (entry, wheels) in tables.entries.iter_mut().zip(elastic?) {
+            entry.elastic = Some(wheels);
+        }
+        Ok(tables)
+    }
+
+    /// True when the entries carry the elastic contact.
+    pub fn is_elastic(&self) -> bool {
+        self.entries.first().is_some_and(|e| e.elastic.is_some())
     }
 
     /// Entry at yaw index `k`, shift index `i`.
@@ -187,6 +220,7 @@ fn build_row(
             row[i] = TableEntry {
                 contact,
                 z_shift: contact.axle_height - centre_height,
+                elastic: None,
             };
         }
     }
@@ -235,5 +269,7 @@ fn lerp_entry(a: &TableEntry, b: &TableEntry, f: f64) -> TableEntry {
             axle_height: lerp(a.contact.axle_height, b.contact.axle_height, f),
         },
         z_shift: lerp(a.z_shift, b.z_shift, f),
+        // Patch sets differ between grid points: the nearer one's (a diagnostic only).
+        elastic: if f < 0.5 { a.elastic } else { b.elastic },
     }
 }

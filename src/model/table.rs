@@ -6,7 +6,7 @@
 
 use crate::contact::{creep_coefficients, hertz_shape, Material};
 use crate::error::InputError;
-use crate::geometry::{ContactTables, WheelContact};
+use crate::geometry::{ContactTables, ElasticWheel, WheelContact};
 use crate::Real;
 
 /// Floats per wheel in an entry.
@@ -59,10 +59,18 @@ pub struct ModelTable<R> {
 
 impl ModelTable<f64> {
     /// Precomputes the model table from geometric contact tables and the material
-    /// (shear modulus G [Pa], Poisson ratio ν). Where a wheel's second contact candidate is
-    /// within the Hertz approach of touching under `wheel_load` [N], the entry blends the two
-    /// candidates by their elastic load shares (`N ∝ δ^{3/2}`), so a two-point contact jump
-    /// becomes the gradual load transfer it is on elastic bodies. The yaw grid must be uniform.
+    /// (shear modulus G [Pa], Poisson ratio ν).
+    ///
+    /// **Elastic tables** ([`ContactTables::build_elastic`]): each wheel's entry is the
+    /// load-weighted geometry of its loaded patches under the static wheel load, an
+    /// equivalent ellipse (the patches' ellipses blended by load share) whose semi-axes scale
+    /// with `N^{1/3}` and an approach coefficient that gives the static load at the solved
+    /// approach (`N = (δ_n / c)^{3/2}`).
+    ///
+    /// **Rigid tables**: one Hertz contact at the contact point; where a wheel's second
+    /// candidate is within the Hertz approach of touching under `wheel_load` [N], the entry
+    /// blends the two candidates by their load shares (`N ∝ δ^{3/2}`). The yaw grid must be
+    /// uniform.
     pub fn build(
         tables: &ContactTables,
         shear_modulus: f64,
@@ -90,6 +98,12 @@ impl ModelTable<f64> {
         for entry in &tables.entries {
             data.push(entry.contact.roll);
             data.push(entry.z_shift);
+            if let Some(elastic) = &entry.elastic {
+                for wheel in elastic {
+                    data.extend_from_slice(&elastic_fields(wheel, poisson)?);
+                }
+                continue;
+            }
             for (wheel, second) in [
                 (&entry.contact.left, entry.contact.second[0]),
                 (&entry.contact.right, entry.contact.second[1]),
@@ -145,6 +159,38 @@ fn second_share(
     let d2 = ((vertical - extra_gap) * angle2.cos()).max(0.0);
     let load2 = (d2 / approach2).powf(1.5);
     load2 / (wheel_load + load2)
+}
+
+/// The model fields of one wheel's elastic contact (see [`ModelTable::build`]).
+fn elastic_fields(w: &ElasticWheel, poisson: f64) -> Result<[f64; WHEEL_FIELDS], InputError> {
+    let c = &w.contact;
+    let n = w.normal_force;
+    if !(n > 0.0 && w.approach > 0.0) {
+        return Err(InputError::parameter(
+            "elastic contact normal force",
+            n,
+            "the wheel carries no load at this table entry",
+        ));
+    }
+    let (a, b) = w.patches().iter().fold((0.0, 0.0), |(a, b), p| {
+        (a + p.normal_force * p.semi_a, b + p.normal_force * p.semi_b)
+    });
+    let total: f64 = w.patches().iter().map(|p| p.normal_force).sum();
+    let (a, b) = (a / total, b / total);
+    let coeffs = creep_coefficients(a / b, poisson)?;
+    let root = n.cbrt();
+    Ok([
+        c.rolling_radius,
+        c.contact_angle,
+        c.lateral_arm,
+        c.x_lead,
+        w.approach * c.contact_angle.cos() / (root * root),
+        a / root,
+        b / root,
+        coeffs.c11,
+        coeffs.c22,
+        coeffs.c23,
+    ])
 }
 
 /// Hertz and Kalker coefficients of one table contact.

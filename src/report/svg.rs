@@ -60,6 +60,12 @@ impl Panel {
         self.series.push(series);
         self
     }
+
+    /// Adds every series of `series` (none is fine).
+    pub fn with_all(mut self, series: Vec<Series>) -> Panel {
+        self.series.extend(series);
+        self
+    }
 }
 
 const PANEL_W: f64 = 640.0;

@@ -1,10 +1,10 @@
 //! CSV form of the contact parameter tables: one row per (yaw, y_rel), SI units in the column
 //! names.
 
-use crate::geometry::ContactTables;
+use crate::geometry::{ContactTables, ElasticWheel};
 use std::io::Write;
 
-/// Column names, in order.
+/// Column names of the rigid contact, in order.
 pub const COLUMNS: [&str; 22] = [
     "yaw_rad",
     "y_rel_m",
@@ -30,15 +30,87 @@ pub const COLUMNS: [&str; 22] = [
     "axle_height_m",
 ];
 
+/// Per-wheel columns of the elastic contact (each written `_left` then `_right`), after
+/// the elastic Δr: load-weighted geometry, patch count and up to three patches' load
+/// shares (ordered along the wheel profile; 0 where absent), rigid approach carrying the
+/// load, equivalent-ellipse semi-axes (load-share blend of the patches').
+pub const ELASTIC_WHEEL_COLUMNS: [&str; 13] = [
+    "elastic_r",
+    "elastic_contact_angle",
+    "elastic_y_wheel",
+    "elastic_y_rail",
+    "elastic_arm",
+    "patches",
+    "patch1_share",
+    "patch2_share",
+    "patch3_share",
+    "normal_force",
+    "approach",
+    "semi_a",
+    "semi_b",
+];
+
+/// Unit suffix of an elastic column.
+fn unit(column: &str) -> &'static str {
+    match column {
+        "elastic_contact_angle" => "_rad",
+        "patches" | "patch1_share" | "patch2_share" | "patch3_share" => "",
+        "normal_force" => "_n",
+        _ => "_m",
+    }
+}
+
+/// The header: the rigid columns, then (elastic tables) `elastic_delta_r_m` and the
+/// per-wheel elastic columns.
+pub fn header(elastic: bool) -> Vec<String> {
+    let mut h: Vec<String> = COLUMNS.iter().map(|c| c.to_string()).collect();
+    if elastic {
+        h.push("elastic_delta_r_m".into());
+        for side in ["left", "right"] {
+            for c in ELASTIC_WHEEL_COLUMNS {
+                h.push(format!("{c}_{side}{}", unit(c)));
+            }
+        }
+    }
+    h
+}
+
+/// The per-wheel elastic values in [`ELASTIC_WHEEL_COLUMNS`] order.
+fn elastic_values(w: &ElasticWheel) -> [f64; 13] {
+    let shares = w.load_shares();
+    let share = |k: usize| shares.get(k).copied().unwrap_or(0.0);
+    let (mut a, mut b) = (0.0, 0.0);
+    for (p, s) in w.patches().iter().zip(&shares) {
+        a += s * p.semi_a;
+        b += s * p.semi_b;
+    }
+    let c = &w.contact;
+    [
+        c.rolling_radius,
+        c.contact_angle,
+        c.y_wheel,
+        c.y_rail,
+        c.lateral_arm,
+        w.patch_count as f64,
+        share(0),
+        share(1),
+        share(2),
+        w.normal_force,
+        w.approach,
+        a,
+        b,
+    ]
+}
+
 /// Writes all table rows as CSV.
 pub fn write_csv(tables: &ContactTables, out: impl Write) -> std::io::Result<()> {
     let mut w = csv::Writer::from_writer(out);
-    w.write_record(COLUMNS)?;
+    w.write_record(header(tables.is_elastic()))?;
     for (k, &yaw) in tables.grid.yaws.iter().enumerate() {
         for i in 0..tables.grid.y_count {
             let e = tables.at(k, i);
             let (c, l, r) = (&e.contact, &e.contact.left, &e.contact.right);
-            let values = [
+            let mut values = vec![
                 yaw,
                 tables.grid.y(i),
                 l.rolling_radius,
@@ -62,6 +134,11 @@ pub fn write_csv(tables: &ContactTables, out: impl Write) -> std::io::Result<()>
                 r.curv_y,
                 c.axle_height,
             ];
+            if let Some([el, er]) = &e.elastic {
+                values.push(el.contact.rolling_radius - er.contact.rolling_radius);
+                values.extend(elastic_values(el));
+                values.extend(elastic_values(er));
+            }
             w.write_record(values.iter().map(|v| format!("{v:.9e}")))?;
         }
     }

@@ -8,8 +8,9 @@ use crate::analysis::{
     classify_run, drop_early_tail, Classification, PeakTracker, SettleCriterion, SettleDetector,
     Tolerances, UnboundedReason,
 };
+use crate::contact::{ContactModel, Material};
 use crate::error::InputError;
-use crate::geometry::{ContactPair, ContactTables, TableGrid};
+use crate::geometry::{ContactPair, ContactTables, ElasticSettings, TableGrid};
 use crate::integrate::Rk4;
 use crate::model::stationary::{stationary_state, StationaryError};
 use crate::model::{
@@ -110,11 +111,21 @@ pub struct Simulation {
 impl Simulation {
     /// Builds the contact tables of `pair` (±15 mm × 0.1 mm × 9 yaws) for `vehicle`.
     pub fn new(vehicle: Vehicle, pair: &ContactPair) -> Result<Simulation, InputError> {
-        let tables = ContactTables::build(pair, &TableGrid::standard()).map_err(|e| {
-            InputError::parameter("contact tables", &pair.wheel_name, e.to_string())
-        })?;
         let c = &vehicle.contact;
         let wheel_load = static_wheel_load(&vehicle);
+        let grid = TableGrid::standard();
+        let tables = match c.contact_model {
+            ContactModel::Rigid => ContactTables::build(pair, &grid),
+            ContactModel::Elastic => {
+                let material = Material::from_shear_modulus(c.shear_modulus_pa, c.poisson_ratio);
+                ContactTables::build_elastic(
+                    pair,
+                    &grid,
+                    &ElasticSettings::new(material, wheel_load),
+                )
+            }
+        }
+        .map_err(|e| InputError::parameter("contact tables", &pair.wheel_name, e.to_string()))?;
         let table = ModelTable::build(&tables, c.shear_modulus_pa, c.poisson_ratio, wheel_load)?;
         Ok(Simulation {
             table_f32: table.convert(),

@@ -1,0 +1,363 @@
+//! Non-Hertzian normal contact of one wheel on its rail by the virtual-penetration method of
+//! Kik and Piotrowski (J. Piotrowski, W. Kik, "A simplified model of wheel/rail contact
+//! mechanics for non-Hertzian problems and its application in rail vehicle dynamic
+//! simulations", Vehicle System Dynamics 46 (2008) 27–48).
+//!
+//! The wheel is cut into lateral **strips** across its profile, each with its gap to the rail
+//! at zero approach, its contact angle and its longitudinal relative curvature. Under a rigid
+//! (vertical) approach `d` every strip with gap below `d` interpenetrates the rail; each
+//! connected run of such strips is one **patch**. With `δ` the patch's largest normal
+//! penetration, the patch is the region of the *virtual* penetration `ε δ` (ε = 0.55, the
+//! method's value: elastic bodies touch over a smaller region than the rigid overlap), where a
+//! strip's half-length in the rolling direction is `x_l = sqrt(2 (pen − (1 − ε) δ) / k_x)`.
+//! The pressure is semi-elliptic along every strip, `p = C sqrt(x_l² − x²)`, and `C` follows
+//! from the contact condition at the point of largest penetration: the normal displacement
+//! of both half-spaces there, `2 (1 − ν²)/(π E) ∬ p / r dA`, equals `δ`. So
+//! `N = π E* δ A / D` with `A = ∬ sqrt(x_l² − x²) dA`, `D = ∬ sqrt(x_l² − x²) / r dA` and
+//! `E* = E / (2 (1 − ν²))`. (Formulas from the paper; the code and the strip integration of
+//! the `1/r` kernel are ours.)
+
+use super::hertz::Material;
+
+/// Kik and Piotrowski's reduction of the rigid penetration to the virtual one.
+pub const VIRTUAL_PENETRATION: f64 = 0.55;
+
+/// One lateral strip of the wheel surface.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Strip {
+    /// Position of the strip's centre along the profile surface (arc length) [m].
+    pub s: f64,
+    /// Width of the strip along the surface [m].
+    pub width: f64,
+    /// Vertical gap to the rail at zero approach, >= 0 [m].
+    pub gap: f64,
+    /// Cosine of the local contact angle (normal penetration = vertical one times this).
+    pub cos_angle: f64,
+    /// Relative curvature in the rolling direction (wheel, rail straight) [1/m].
+    pub curv_x: f64,
+}
+
+/// One patch of the solution: a run of strips and the load each carries.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PatchLoad {
+    /// Index of the first strip of the run (into the strip slice).
+    pub first: usize,
+    /// Strip loads [N] of the run's strips, `first..first + loads.len()` (zero outside the
+    /// virtual region).
+    pub loads: Vec<f64>,
+    /// Half-length of each strip's region in the rolling direction [m].
+    pub half_length: Vec<f64>,
+    /// Largest normal penetration δ [m].
+    pub penetration: f64,
+    /// Normal force of the patch [N].
+    pub normal_force: f64,
+}
+
+impl PatchLoad {
+    /// Vertical component of the patch's force [N].
+    pub fn vertical(&self, strips: &[Strip]) -> f64 {
+        self.loads
+            .iter()
+            .enumerate()
+            .map(|(k, n)| n * strips[self.first + k].cos_angle)
+            .sum()
+    }
+
+    /// Contact area [m²].
+    pub fn area(&self, strips: &[Strip]) -> f64 {
+        self.half_length
+            .iter()
+            .enumerate()
+            .map(|(k, l)| 2.0 * l * strips[self.first + k].width)
+            .sum()
+    }
+
+    /// Lateral extent of the loaded strips along the surface [m].
+    pub fn width(&self, strips: &[Strip]) -> f64 {
+        let loaded: Vec<usize> = (0..self.loads.len())
+            .filter(|&k| self.loads[k] > 0.0)
+            .collect();
+        match (loaded.first(), loaded.last()) {
+            (Some(&a), Some(&b)) => {
+                let (sa, sb) = (strips[self.first + a], strips[self.first + b]);
+                sb.s - sa.s + 0.5 * (sa.width + sb.width)
+            }
+            _ => 0.0,
+        }
+    }
+}
+
+/// The patches under a rigid vertical approach `approach` [m] (each run of interpenetrating
+/// strips one patch); strips must be ordered along the profile.
+pub fn patches_at(strips: &[Strip], approach: f64, material: Material) -> Vec<PatchLoad> {
+    let mut out = Vec::new();
+    let mut k = 0;
+    while k < strips.len() {
+        if strips[k].gap >= approach {
+            k += 1;
+            continue;
+        }
+        let first = k;
+        while k < strips.len() && strips[k].gap < approach {
+            k += 1;
+        }
+        out.push(patch(&strips[first..k], first, approach, material));
+    }
+    out
+}
+
+/// One run of interpenetrating strips.
+fn patch(run: &[Strip], first: usize, approach: f64, material: Material) -> PatchLoad {
+    let pen: Vec<f64> = run
+        .iter()
+        .map(|s| (approach - s.gap) * s.cos_angle)
+        .collect();
+    let (centre, delta) =
+        pen.iter()
+            .copied()
+            .enumerate()
+            .fold((0, 0.0), |b, c| if c.1 > b.1 { c } else { b });
+    let cut = (1.0 - VIRTUAL_PENETRATION) * delta;
+    let half_length: Vec<f64> = run
+        .iter()
+        .zip(&pen)
+        .map(|(s, p)| (2.0 * (p - cut).max(0.0) / s.curv_x).sqrt())
+        .collect();
+    // A = sum of (π/2) x_l² w; D = sum of the strip integrals of sqrt(x_l² − x²)/r.
+    let weights: Vec<f64> = run
+        .iter()
+        .zip(&half_length)
+        .map(|(s, l)| 0.5 * std::f64::consts::PI * l * l * s.width)
+        .collect();
+    let area_integral: f64 = weights.iter().sum();
+    let s0 = run[centre].s;
+    let kernel: f64 = run
+        .iter()
+        .zip(&half_length)
+        .filter(|(_, &l)| l > 0.0)
+        .map(|(s, &l)| strip_kernel(l, s.s - s0, s.width))
+        .sum();
+    let normal_force = if kernel > 0.0 && delta > 0.0 {
+        std::f64::consts::PI * material.contact_modulus() * delta * area_integral / kernel
+    } else {
+        0.0
+    };
+    let loads = weights
+        .iter()
+        .map(|w| {
+            if area_integral > 0.0 {
+                normal_force * w / area_integral
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    PatchLoad {
+        first,
+        loads,
+        half_length,
+        penetration: delta,
+        normal_force,
+    }
+}
+
+/// `∫_{s−w/2}^{s+w/2} ∫_{−L}^{L} sqrt(L² − x²) / sqrt(x² + t²) dx dt`: the strip's share of
+/// the displacement kernel at lateral distance `s` from the point where it is evaluated.
+/// Split as `L / r` (integrated in closed form over the strip, finite even through the
+/// singular point) plus the bounded rest `(sqrt(L² − x²) − L) / r` (midpoint in `t`,
+/// Gauss–Legendre in `x = L sin θ`).
+fn strip_kernel(l: f64, s: f64, w: f64) -> f64 {
+    let singular =
+        2.0 * l * (asinh_antiderivative(l, s + 0.5 * w) - asinh_antiderivative(l, s - 0.5 * w));
+    singular + w * l * l * bounded_rest(s.abs() / l)
+}
+
+/// Odd antiderivative of `asinh(L / |t|)`: `t asinh(L/|t|) + L asinh(t/L)`.
+fn asinh_antiderivative(l: f64, t: f64) -> f64 {
+    if t == 0.0 {
+        return 0.0;
+    }
+    t * (l / t.abs()).asinh() + l * (t / l).asinh()
+}
+
+/// `∫_{−π/2}^{π/2} (cos²θ − cos θ) / sqrt(sin²θ + σ²) dθ` (16-point Gauss–Legendre on each
+/// half; the integrand is bounded and even).
+fn bounded_rest(sigma: f64) -> f64 {
+    let half = 0.25 * std::f64::consts::PI;
+    2.0 * GAUSS_16
+        .iter()
+        .map(|&(x, w)| {
+            let theta = half * (1.0 + x);
+            let (sn, c) = theta.sin_cos();
+            w * (c * c - c) / (sn * sn + sigma * sigma).sqrt()
+        })
+        .sum::<f64>()
+        * half
+}
+
+/// Gauss–Legendre nodes and weights on [−1, 1], 16 points.
+const GAUSS_16: [(f64, f64); 16] = [
+    (-0.989_400_934_991_649_9, 0.027_152_459_411_754_1),
+    (-0.944_575_023_073_232_6, 0.062_253_523_938_647_9),
+    (-0.865_631_202_387_831_7, 0.095_158_511_682_492_8),
+    (-0.755_404_408_355_003, 0.124_628_971_255_533_9),
+    (-0.617_876_244_402_643_7, 0.149_595_988_816_576_7),
+    (-0.458_016_777_657_227_4, 0.169_156_519_395_002_5),
+    (-0.281_603_550_779_258_9, 0.182_603_415_044_923_6),
+    (-0.095_012_509_837_637_4, 0.189_450_610_455_068_5),
+    (0.095_012_509_837_637_4, 0.189_450_610_455_068_5),
+    (0.281_603_550_779_258_9, 0.182_603_415_044_923_6),
+    (0.458_016_777_657_227_4, 0.169_156_519_395_002_5),
+    (0.617_876_244_402_643_7, 0.149_595_988_816_576_7),
+    (0.755_404_408_355_003, 0.124_628_971_255_533_9),
+    (0.865_631_202_387_831_7, 0.095_158_511_682_492_8),
+    (0.944_575_023_073_232_6, 0.062_253_523_938_647_9),
+    (0.989_400_934_991_649_9, 0.027_152_459_411_754_1),
+];
+
+/// Why the load could not be carried.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ElasticError {
+    #[error("load {load} N is not carried within {max_approach} m of approach")]
+    TooDeep { load: f64, max_approach: f64 },
+    #[error("load {0} N must be positive and finite")]
+    BadLoad(f64),
+}
+
+/// The solution carrying a vertical load.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedContact {
+    /// Rigid vertical approach of the wheel [m].
+    pub approach: f64,
+    pub patches: Vec<PatchLoad>,
+}
+
+/// Solves for the rigid vertical approach at which the patches' vertical forces carry
+/// `vertical_load` [N] (bisection in log(approach), the vertical force grows with approach),
+/// up to an approach of `max_approach` [m].
+pub fn carry_load(
+    strips: &[Strip],
+    vertical_load: f64,
+    material: Material,
+    max_approach: f64,
+) -> Result<LoadedContact, ElasticError> {
+    if !(vertical_load.is_finite() && vertical_load > 0.0) {
+        return Err(ElasticError::BadLoad(vertical_load));
+    }
+    let vertical = |d: f64| -> f64 {
+        patches_at(strips, d, material)
+            .iter()
+            .map(|p| p.vertical(strips))
+            .sum()
+    };
+    let (mut lo, mut hi) = (1e-10_f64, max_approach);
+    if vertical(hi) < vertical_load {
+        return Err(ElasticError::TooDeep {
+            load: vertical_load,
+            max_approach,
+        });
+    }
+    for _ in 0..100 {
+        let mid = (lo * hi).sqrt();
+        if vertical(mid) < vertical_load {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi / lo < 1.0 + 1e-9 {
+            break;
+        }
+    }
+    // Scale the final loads so that they carry the load exactly (the bisection leaves a
+    // relative error below 1e-9 in approach).
+    let approach = 0.5 * (lo + hi);
+    let mut patches = patches_at(strips, approach, material);
+    let carried: f64 = patches.iter().map(|p| p.vertical(strips)).sum();
+    if carried > 0.0 {
+        let f = vertical_load / carried;
+        for p in &mut patches {
+            p.normal_force *= f;
+            p.loads.iter_mut().for_each(|n| *n *= f);
+        }
+    }
+    Ok(LoadedContact { approach, patches })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Strips of a Hertzian gap `y² / (2 R_y)` with longitudinal curvature `k_x`.
+    fn hertz_strips(r_y: f64, k_x: f64, step: f64, half: f64) -> Vec<Strip> {
+        let n = (2.0 * half / step).round() as usize + 1;
+        (0..n)
+            .map(|i| {
+                let s = -half + i as f64 * step;
+                Strip {
+                    s,
+                    width: step,
+                    gap: s * s / (2.0 * r_y),
+                    cos_angle: 1.0,
+                    curv_x: k_x,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn strip_kernel_matches_direct_quadrature_off_the_singularity() {
+        // Far from the evaluation point the strip integral is ≈ w ∫ sqrt(L²−x²)/sqrt(x²+s²) dx.
+        let (l, s, w) = (3e-3, 5e-3, 1e-5);
+        let n = 200_000;
+        let direct: f64 = (0..n)
+            .map(|k| {
+                let x = -l + (k as f64 + 0.5) * 2.0 * l / n as f64;
+                (l * l - x * x).sqrt() / (x * x + s * s).sqrt() * 2.0 * l / n as f64
+            })
+            .sum::<f64>()
+            * w;
+        let ours = strip_kernel(l, s, w);
+        assert!((ours / direct - 1.0).abs() < 1e-5, "{ours} vs {direct}");
+    }
+
+    #[test]
+    fn circular_contact_with_half_penetration_is_hertz() {
+        // Sphere-like gap (equal curvatures 1/R): with ε = 1/2 the region is Hertz's circle,
+        // so N(δ) must be Hertz's (4/3) E* sqrt(R) δ^{3/2} with E* = E/(2(1−ν²)); with the
+        // method's ε = 0.55 the force is sqrt(2ε) times that (the region radius grows with
+        // sqrt(ε)). Checks the kernel integration and the force formula together.
+        let r = 0.3;
+        let material = Material::from_shear_modulus(8e10, 0.3);
+        let strips = hertz_strips(r, 1.0 / r, 2e-6, 4e-3);
+        let delta = 5e-5;
+        let p = &patches_at(&strips, delta, material)[0];
+        let hertz = 4.0 / 3.0 * material.contact_modulus() * r.sqrt() * delta.powf(1.5);
+        let expected = hertz * (2.0 * VIRTUAL_PENETRATION).sqrt();
+        assert!(
+            (p.normal_force / expected - 1.0).abs() < 2e-3,
+            "{} vs {}",
+            p.normal_force,
+            expected
+        );
+    }
+
+    #[test]
+    fn carry_load_carries_the_load_and_splits_separate_patches() {
+        let material = Material::from_shear_modulus(8e10, 0.3);
+        let mut strips = hertz_strips(0.3, 2.7, 5e-5, 3e-3);
+        let mut second = hertz_strips(0.05, 2.7, 5e-5, 2e-3);
+        for s in &mut second {
+            s.s += 0.02;
+            s.gap += 2e-5;
+        }
+        strips.extend(second);
+        let solved = carry_load(&strips, 80e3, material, 2e-3).unwrap();
+        let total: f64 = solved.patches.iter().map(|p| p.vertical(&strips)).sum();
+        assert!((total / 80e3 - 1.0).abs() < 1e-9);
+        assert_eq!(solved.patches.len(), 2);
+        assert!(solved.patches[1].normal_force > 0.0);
+        assert!(solved.patches[0].normal_force > solved.patches[1].normal_force);
+        assert!(carry_load(&strips, 80e3, material, 1e-6).is_err());
+        assert!(carry_load(&strips, f64::NAN, material, 1e-3).is_err());
+    }
+}

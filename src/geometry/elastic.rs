@@ -1,0 +1,257 @@
+//! Elastic (non-Hertzian) contact of one wheel at a table pose: the wheel is cut into strips
+//! across its profile, their gaps to the rail at the rigid pose feed Kik and Piotrowski's
+//! virtual-penetration method ([`crate::contact::elastic`]), and the patches that carry the
+//! wheel load give the load-weighted contact geometry the model uses (rolling radius, contact
+//! angle, arm, lead) and an equivalent ellipse per patch for the creep forces.
+//!
+//! Where the rigid search jumps between distant points of a near-conformal band, the loaded
+//! band moves its load centre smoothly: this is what removes the rigid Δr jumps.
+
+use super::layout::{ContactPair, WheelSide, SAMPLE_STEP};
+use super::search::{ContactSolution, GeometryError, WheelContact};
+use crate::contact::elastic::{carry_load, PatchLoad, Strip};
+use crate::contact::Material;
+
+/// At most this many patches per wheel are kept (the most loaded; more are very rare).
+pub const MAX_PATCHES: usize = 3;
+
+/// Deepest rigid approach searched for the wheel load [m].
+const MAX_APPROACH: f64 = 3e-3;
+
+/// What the elastic contact is solved for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElasticSettings {
+    pub material: Material,
+    /// Vertical load of each wheel [N].
+    pub wheel_load: f64,
+    /// Strip width across the profile [m] (rounded to whole profile samples).
+    pub strip_width: f64,
+}
+
+impl ElasticSettings {
+    /// 0.1 mm strips (converged to < 1 µm of Δr, see the tests).
+    pub fn new(material: Material, wheel_load: f64) -> ElasticSettings {
+        ElasticSettings {
+            material,
+            wheel_load,
+            strip_width: 1e-4,
+        }
+    }
+}
+
+/// One loaded patch, summarised.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PatchSummary {
+    /// Normal force [N].
+    pub normal_force: f64,
+    /// Load-weighted contact geometry of the patch (the angle from the force direction).
+    pub contact: WheelContact,
+    /// Equivalent ellipse: `b` half the loaded width, `a` from the same area [m].
+    pub semi_a: f64,
+    pub semi_b: f64,
+    /// Largest normal penetration of the patch [m].
+    pub penetration: f64,
+}
+
+/// The elastic contact of one wheel under its load.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ElasticWheel {
+    /// Rigid vertical approach that carries the load [m].
+    pub approach: f64,
+    /// Number of patches kept (at most [`MAX_PATCHES`]), ordered along the profile.
+    pub patch_count: usize,
+    pub patches: [PatchSummary; MAX_PATCHES],
+    /// Load-weighted geometry of the whole wheel.
+    pub contact: WheelContact,
+    /// Magnitude of the resultant normal force [N].
+    pub normal_force: f64,
+}
+
+impl ElasticWheel {
+    /// The kept patches.
+    pub fn patches(&self) -> &[PatchSummary] {
+        &self.patches[..self.patch_count]
+    }
+
+    /// Load share of each kept patch.
+    pub fn load_shares(&self) -> Vec<f64> {
+        let total: f64 = self.patches().iter().map(|p| p.normal_force).sum();
+        self.patches()
+            .iter()
+            .map(|p| p.normal_force / total)
+            .collect()
+    }
+}
+
+/// A slice's strip and its contact description.
+struct Sliced {
+    strips: Vec<Strip>,
+    contacts: Vec<WheelContact>,
+}
+
+/// Strips of one wheel at the rigid pose of `solution` (gaps measured from the lowest).
+fn strips_of(
+    pair: &ContactPair,
+    side: WheelSide,
+    solution: &ContactSolution,
+    y_rel: f64,
+    yaw: f64,
+    strip_width: f64,
+) -> Sliced {
+    let stride = ((strip_width / SAMPLE_STEP).round() as usize).max(1);
+    let slices = pair.wheel_slices(side, y_rel, yaw, solution.roll, stride);
+    let lowest = slices
+        .iter()
+        .flatten()
+        .map(|s| s.gap)
+        .fold(f64::INFINITY, f64::min);
+    let step = stride as f64 * SAMPLE_STEP;
+    let mut arc = 0.0;
+    let mut strips = Vec::with_capacity(slices.len());
+    let mut contacts = Vec::with_capacity(slices.len());
+    for slice in &slices {
+        let (strip, contact) = match slice {
+            Some(s) => {
+                let width = step * (1.0 + s.profile_slope * s.profile_slope).sqrt();
+                arc += width;
+                (
+                    Strip {
+                        s: arc - 0.5 * width,
+                        width,
+                        gap: s.gap - lowest,
+                        cos_angle: s.contact.contact_angle.cos(),
+                        curv_x: s.contact.curv_x,
+                    },
+                    s.contact,
+                )
+            }
+            None => {
+                arc += step;
+                (
+                    Strip {
+                        s: arc - 0.5 * step,
+                        width: step,
+                        gap: f64::INFINITY,
+                        cos_angle: 1.0,
+                        curv_x: 1.0,
+                    },
+                    WheelContact::default(),
+                )
+            }
+        };
+        strips.push(strip);
+        contacts.push(contact);
+    }
+    Sliced { strips, contacts }
+}
+
+/// Load-weighted mean of the contact descriptions (`weights` over `contacts`); the contact
+/// angle from the direction of the summed normal forces.
+fn weighted_contact(contacts: &[WheelContact], weights: &[f64]) -> WheelContact {
+    let total: f64 = weights.iter().sum();
+    let mean = |f: &dyn Fn(&WheelContact) -> f64| -> f64 {
+        contacts
+            .iter()
+            .zip(weights)
+            .map(|(c, w)| w * f(c))
+            .sum::<f64>()
+            / total
+    };
+    let (sin, cos) = contacts
+        .iter()
+        .zip(weights)
+        .fold((0.0, 0.0), |(s, c), (k, w)| {
+            let (ks, kc) = k.contact_angle.sin_cos();
+            (s + w * ks, c + w * kc)
+        });
+    WheelContact {
+        rolling_radius: mean(&|c| c.rolling_radius),
+        contact_angle: sin.atan2(cos),
+        y_wheel: mean(&|c| c.y_wheel),
+        y_rail: mean(&|c| c.y_rail),
+        x_lead: mean(&|c| c.x_lead),
+        lateral_arm: mean(&|c| c.lateral_arm),
+        curv_x: mean(&|c| c.curv_x),
+        curv_y: mean(&|c| c.curv_y),
+    }
+}
+
+fn summarise(patch: &PatchLoad, sliced: &Sliced) -> PatchSummary {
+    let range = patch.first..patch.first + patch.loads.len();
+    let contact = weighted_contact(&sliced.contacts[range], &patch.loads);
+    let semi_b = 0.5 * patch.width(&sliced.strips);
+    let area = patch.area(&sliced.strips);
+    PatchSummary {
+        normal_force: patch.normal_force,
+        contact,
+        semi_a: if semi_b > 0.0 {
+            area / (std::f64::consts::PI * semi_b)
+        } else {
+            0.0
+        },
+        semi_b,
+        penetration: patch.penetration,
+    }
+}
+
+/// The elastic contact of wheel `side` at the rigid pose `solution` (of `y_rel`, `yaw`)
+/// carrying `settings.wheel_load` vertically.
+pub fn elastic_wheel(
+    pair: &ContactPair,
+    side: WheelSide,
+    solution: &ContactSolution,
+    y_rel: f64,
+    yaw: f64,
+    settings: &ElasticSettings,
+) -> Result<ElasticWheel, GeometryError> {
+    let sliced = strips_of(pair, side, solution, y_rel, yaw, settings.strip_width);
+    let loaded = carry_load(
+        &sliced.strips,
+        settings.wheel_load,
+        settings.material,
+        MAX_APPROACH,
+    )
+    .map_err(|_| GeometryError::NoOverlap { side, y_rel, yaw })?;
+    let mut summaries: Vec<PatchSummary> = loaded
+        .patches
+        .iter()
+        .filter(|p| p.normal_force > 0.0)
+        .map(|p| summarise(p, &sliced))
+        .collect();
+    if summaries.len() > MAX_PATCHES {
+        summaries.sort_by(|a, b| b.normal_force.total_cmp(&a.normal_force));
+        summaries.truncate(MAX_PATCHES);
+        summaries.sort_by(|a, b| a.contact.y_wheel.total_cmp(&b.contact.y_wheel));
+    }
+    let mut patches = [PatchSummary::default(); MAX_PATCHES];
+    patches[..summaries.len()].copy_from_slice(&summaries);
+    let forces: Vec<f64> = summaries.iter().map(|p| p.normal_force).collect();
+    let contacts: Vec<WheelContact> = summaries.iter().map(|p| p.contact).collect();
+    let contact = weighted_contact(&contacts, &forces);
+    // Resultant of the patch normals (each along its own contact angle).
+    let (fs, fc) = summaries.iter().fold((0.0, 0.0), |(s, c), p| {
+        let (ps, pc) = p.contact.contact_angle.sin_cos();
+        (s + p.normal_force * ps, c + p.normal_force * pc)
+    });
+    Ok(ElasticWheel {
+        approach: loaded.approach,
+        patch_count: summaries.len(),
+        patches,
+        contact,
+        normal_force: fs.hypot(fc),
+    })
+}
+
+/// Both wheels of a pose.
+pub fn elastic_wheelset(
+    pair: &ContactPair,
+    solution: &ContactSolution,
+    y_rel: f64,
+    yaw: f64,
+    settings: &ElasticSettings,
+) -> Result<[ElasticWheel; 2], GeometryError> {
+    Ok([
+        elastic_wheel(pair, WheelSide::Left, solution, y_rel, yaw, settings)?,
+        elastic_wheel(pair, WheelSide::Right, solution, y_rel, yaw, settings)?,
+    ])
+}
