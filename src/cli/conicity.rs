@@ -1,9 +1,10 @@
 //! `railstab conicity`: equivalent conicity (EN 15302) of a wheel/rail pair, at one
 //! amplitude or as a table over amplitudes.
 
-use super::pair::PairArgs;
+use super::pair::{elastic_settings, PairArgs};
+use crate::contact::ContactModel;
 use crate::error::InputError;
-use crate::geometry::{delta_r_function, equivalent_conicity, RollModel};
+use crate::geometry::{delta_r_function, equivalent_conicity, ContactTables, RollModel, TableGrid};
 use clap::{Args, ValueEnum};
 
 /// Wheelset roll convention for the Δr function.
@@ -26,6 +27,13 @@ pub struct ConicityArgs {
     /// Roll convention of the Δr function.
     #[arg(long, value_enum, default_value = "neglected")]
     pub roll: RollArg,
+    /// Normal contact of the Δr function: `rigid` (EN 15302's definition, default) or
+    /// `elastic` (Kik–Piotrowski under `--wheel-load`).
+    #[arg(long, value_enum, default_value_t = ContactModel::Rigid)]
+    pub contact: ContactModel,
+    /// Vertical wheel load of the elastic contact [N] (default: HSFV1's static wheel load).
+    #[arg(long, allow_negative_numbers = true)]
+    pub wheel_load: Option<f64>,
 }
 
 pub fn run(args: &ConicityArgs) -> anyhow::Result<()> {
@@ -44,14 +52,22 @@ pub fn run(args: &ConicityArgs) -> anyhow::Result<()> {
         RollArg::Rigid => RollModel::Rigid,
     };
     let pair = args.pair.pair(roll)?;
-    let (y, dr) = delta_r_function(&pair, 0.015, 5e-5)?;
+    let (y, dr) = match args.contact {
+        ContactModel::Rigid => delta_r_function(&pair, 0.015, 5e-5)?,
+        ContactModel::Elastic => {
+            let grid = TableGrid::symmetric(0.015, 5e-5, 0.0, 1);
+            let tables =
+                ContactTables::build_elastic(&pair, &grid, &elastic_settings(args.wheel_load)?)?;
+            elastic_delta_r(&tables)
+        }
+    };
     let amplitudes: Vec<f64> = match args.amplitude {
         Some(a) => vec![a],
         None => (2..=14).map(|k| k as f64 * 0.5e-3).collect(),
     };
     println!(
-        "# {} on {}, roll {:?}",
-        pair.wheel_name, pair.rail_name, args.roll
+        "# {} on {}, roll {:?}, {} contact",
+        pair.wheel_name, pair.rail_name, args.roll, args.contact
     );
     println!("amplitude_m,tan_gamma_e");
     for a in amplitudes {
@@ -61,4 +77,20 @@ pub fn run(args: &ConicityArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// Lateral shifts and the elastic Δr of a one-yaw elastic table.
+fn elastic_delta_r(tables: &ContactTables) -> (Vec<f64>, Vec<f64>) {
+    let y = (0..tables.grid.y_count).map(|i| tables.grid.y(i)).collect();
+    let dr = tables
+        .entries
+        .iter()
+        .map(|e| {
+            e.elastic
+                .map_or(e.contact.delta_r(), |[l, r]| {
+                    l.contact.rolling_radius - r.contact.rolling_radius
+                })
+        })
+        .collect();
+    (y, dr)
 }

@@ -1,7 +1,11 @@
 //! Command-line options that choose the wheel/rail pair and place it on the track, shared by
 //! every command that needs contact geometry.
 
+use crate::contact::Material;
 use crate::error::InputError;
+use crate::geometry::ElasticSettings;
+use crate::simulate::static_wheel_load;
+use crate::vehicle::Vehicle;
 use crate::geometry::{ContactPair, RollModel, TrackLayout};
 use crate::profile::{resolve, ProfileKind};
 use clap::Args;
@@ -81,4 +85,21 @@ impl PairArgs {
         let rail = resolve(&self.rail, ProfileKind::Rail)?;
         ContactPair::new(&wheel, &rail, self.layout(roll))
     }
+}
+
+/// The elastic-contact settings for `--wheel-load` (default: the built-in HSFV1's static
+/// wheel load) with HSFV1's wheel/rail material.
+pub fn elastic_settings(wheel_load: Option<f64>) -> Result<ElasticSettings, InputError> {
+    let vehicle = Vehicle::hsfv1();
+    let load = wheel_load.unwrap_or_else(|| static_wheel_load(&vehicle));
+    if !(load.is_finite() && load > 0.0 && load <= 1e6) {
+        return Err(InputError::parameter(
+            "--wheel-load",
+            load,
+            "expected a vertical wheel load in (0, 1e6] N",
+        ));
+    }
+    let c = &vehicle.contact;
+    let material = Material::from_shear_modulus(c.shear_modulus_pa, c.poisson_ratio);
+    Ok(ElasticSettings::new(material, load))
 }

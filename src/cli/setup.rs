@@ -1,6 +1,7 @@
 //! Command-line options shared by every command that simulates: the vehicle file, the
 //! wheel/rail pair, and the track (radius, turn, cant rule).
 
+use crate::contact::ContactModel;
 use crate::error::InputError;
 use crate::simulate::Simulation;
 use crate::track::{parse_radius, CantRule, Track, Turn, DEFAULT_MAX_CANT_M};
@@ -21,15 +22,23 @@ pub struct SetupArgs {
     /// Rail profile: built-in name (uic60, r65) or a file.
     #[arg(long, default_value = "uic60")]
     pub rail: String,
+    /// Normal contact of the tables: `elastic` (Kik–Piotrowski, every loaded patch) or
+    /// `rigid` (one point per wheel); default: the vehicle file's `contact_model` (HSFV1:
+    /// elastic).
+    #[arg(long, value_enum)]
+    pub contact: Option<ContactModel>,
 }
 
 impl SetupArgs {
     /// Reads the vehicle and the profiles and builds the contact tables.
     pub fn simulation(&self) -> Result<Simulation, InputError> {
-        let vehicle = match &self.vehicle {
+        let mut vehicle = match &self.vehicle {
             Some(path) => Vehicle::from_file(path)?,
             None => Vehicle::hsfv1(),
         };
+        if let Some(model) = self.contact {
+            vehicle.contact.contact_model = model;
+        }
         Simulation::from_profiles(vehicle, &self.wheel, &self.rail)
     }
 }

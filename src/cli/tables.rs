@@ -1,13 +1,11 @@
 //! `railstab tables`: builds the contact parameter tables of a wheel/rail pair and writes
 //! them as CSV (one row per yaw and lateral shift) and, optionally, an SVG overview.
 
-use super::pair::PairArgs;
-use crate::contact::{ContactModel, Material};
+use super::pair::{elastic_settings, PairArgs};
+use crate::contact::ContactModel;
 use crate::error::InputError;
-use crate::geometry::{ContactTables, ElasticSettings, ElasticWheel, RollModel, TableGrid};
+use crate::geometry::{ContactTables, ElasticWheel, RollModel, TableGrid};
 use crate::report::{svg, Panel, Series, Style};
-use crate::simulate::static_wheel_load;
-use crate::vehicle::Vehicle;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -54,21 +52,7 @@ pub fn run(args: &TablesArgs) -> anyhow::Result<()> {
     let tables = match args.contact {
         ContactModel::Rigid => ContactTables::build(&pair, &grid)?,
         ContactModel::Elastic => {
-            let vehicle = Vehicle::hsfv1();
-            let load = args
-                .wheel_load
-                .unwrap_or_else(|| static_wheel_load(&vehicle));
-            if !(load.is_finite() && load > 0.0 && load <= 1e6) {
-                return Err(InputError::parameter(
-                    "--wheel-load",
-                    load,
-                    "expected a vertical wheel load in (0, 1e6] N",
-                )
-                .into());
-            }
-            let c = &vehicle.contact;
-            let material = Material::from_shear_modulus(c.shear_modulus_pa, c.poisson_ratio);
-            ContactTables::build_elastic(&pair, &grid, &ElasticSettings::new(material, load))?
+            ContactTables::build_elastic(&pair, &grid, &elastic_settings(args.wheel_load)?)?
         }
     };
     let file = std::fs::File::create(&args.output).map_err(|e| InputError::io(&args.output, e))?;
