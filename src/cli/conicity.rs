@@ -86,10 +86,9 @@ fn elastic_delta_r(tables: &ContactTables) -> (Vec<f64>, Vec<f64>) {
         .entries
         .iter()
         .map(|e| {
-            e.elastic
-                .map_or(e.contact.delta_r(), |[l, r]| {
-                    l.contact.rolling_radius - r.contact.rolling_radius
-                })
+            e.elastic.map_or(e.contact.delta_r(), |[l, r]| {
+                l.contact.rolling_radius - r.contact.rolling_radius
+            })
         })
         .collect();
     (y, dr)

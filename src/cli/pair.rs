@@ -4,10 +4,10 @@
 use crate::contact::Material;
 use crate::error::InputError;
 use crate::geometry::ElasticSettings;
-use crate::simulate::static_wheel_load;
-use crate::vehicle::Vehicle;
 use crate::geometry::{ContactPair, RollModel, TrackLayout};
 use crate::profile::{resolve, ProfileKind};
+use crate::simulate::static_wheel_load;
+use crate::vehicle::Vehicle;
 use clap::Args;
 
 /// Wheel/rail pair and track layout.

@@ -169,7 +169,7 @@ fn patch(run: &[Strip], first: usize, approach: f64, material: Material) -> Patc
 fn strip_kernel(l: f64, s: f64, w: f64) -> f64 {
     let singular =
         2.0 * l * (asinh_antiderivative(l, s + 0.5 * w) - asinh_antiderivative(l, s - 0.5 * w));
-    singular + w * l * l * bounded_rest(s.abs() / l)
+    singular + w * l * bounded_rest(s.abs() / l)
 }
 
 /// Odd antiderivative of `asinh(L / |t|)`: `t asinh(L/|t|) + L asinh(t/L)`.
@@ -350,6 +350,12 @@ mod tests {
             s.s += 0.02;
             s.gap += 2e-5;
         }
+        // Strips are ordered along the profile: a run of high gap separates the two.
+        strips.push(Strip {
+            s: 0.01,
+            gap: 1.0,
+            ..strips[0]
+        });
         strips.extend(second);
         let solved = carry_load(&strips, 80e3, material, 2e-3).unwrap();
         let total: f64 = solved.patches.iter().map(|p| p.vertical(&strips)).sum();

@@ -1,0 +1,288 @@
+//! The elastic (Kik–Piotrowski) contact against what it must reproduce: the rigid contact as
+//! the load vanishes, Hertz's ellipse and Hertz-path creep forces where the gap is
+//! Hertzian, a smooth Δr on the near-conformal S1002/UIC60 pair, load equilibrium, mirror
+//! symmetry and convergence in the strip width.
+
+use railstab::contact::elastic::{carry_load, Strip};
+use railstab::contact::{creep_coefficients, creep_forces, hertz_shape, Creepage, Material, Patch};
+use railstab::geometry::{
+    ContactPair, ContactTables, ElasticSettings, RollModel, TableGrid, TrackLayout,
+};
+use railstab::profile::resolve;
+use railstab::profile::ProfileKind;
+
+const WHEEL_LOAD: f64 = 85_307.0;
+
+fn material() -> Material {
+    Material::from_shear_modulus(8e10, 0.3)
+}
+
+fn nominal_pair() -> ContactPair {
+    let wheel = resolve("s1002", ProfileKind::Wheel).unwrap();
+    let rail = resolve("uic60", ProfileKind::Rail).unwrap();
+    ContactPair::new(&wheel, &rail, TrackLayout::standard(0.375)).unwrap()
+}
+
+/// Zero-yaw elastic tables over ±`half` in `step`.
+fn elastic_row(
+    pair: &ContactPair,
+    half: f64,
+    step: f64,
+    settings: &ElasticSettings,
+) -> ContactTables {
+    ContactTables::build_elastic(pair, &TableGrid::symmetric(half, step, 0.0, 1), settings).unwrap()
+}
+
+fn elastic_delta_r(tables: &ContactTables) -> Vec<f64> {
+    tables
+        .entries
+        .iter()
+        .map(|e| {
+            let [l, r] = e.elastic.unwrap();
+            l.contact.rolling_radius - r.contact.rolling_radius
+        })
+        .collect()
+}
+
+#[test]
+fn elastic_tends_to_rigid_as_the_load_vanishes() {
+    let pair = nominal_pair();
+    let settings = ElasticSettings::new(material(), 1.0);
+    let tables = elastic_row(&pair, 0.01, 1e-4, &settings);
+    let elastic = elastic_delta_r(&tables);
+    let rigid: Vec<f64> = tables.entries.iter().map(|e| e.contact.delta_r()).collect();
+    // Away from the rigid jumps (a step over 0.05 mm to a neighbour within 0.3 mm), the 1 N
+    // contact is the rigid one within 0.01 mm of Δr.
+    let jumps: Vec<usize> = (1..rigid.len())
+        .filter(|&i| (rigid[i] - rigid[i - 1]).abs() > 5e-5)
+        .collect();
+    let near_jump = |i: usize| jumps.iter().any(|&j| (i as i64 - j as i64).abs() <= 3);
+    let mut checked = 0;
+    for i in 0..rigid.len() {
+        if near_jump(i) {
+            continue;
+        }
+        checked += 1;
+        assert!(
+            (elastic[i] - rigid[i]).abs() < 1e-5,
+            "y {:.4} mm: elastic Δr {:.4} mm, rigid {:.4} mm",
+            tables.grid.y(i) * 1e3,
+            elastic[i] * 1e3,
+            rigid[i] * 1e3
+        );
+    }
+    assert!(checked > 60, "only {checked} points away from jumps");
+    assert!(
+        !jumps.is_empty(),
+        "the rigid S1002/UIC60 row has its known jumps"
+    );
+}
+
+#[test]
+fn nominal_pair_has_a_smooth_elastic_delta_r_and_carries_the_load() {
+    let pair = nominal_pair();
+    let settings = ElasticSettings::new(material(), WHEEL_LOAD);
+    let tables = elastic_row(&pair, 0.004, 1e-4, &settings);
+    let dr = elastic_delta_r(&tables);
+    let largest_step = dr
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        largest_step <= 5e-5,
+        "largest Δr step {:.4} mm",
+        largest_step * 1e3
+    );
+    // The rigid row jumps by ~0.45 mm near y = 0.25 mm: the elastic one must not.
+    let rigid_step = tables
+        .entries
+        .windows(2)
+        .map(|w| (w[1].contact.delta_r() - w[0].contact.delta_r()).abs())
+        .fold(0.0, f64::max);
+    assert!(rigid_step > 3e-4, "rigid step {rigid_step}");
+    for e in &tables.entries {
+        let wheels = e.elastic.unwrap();
+        let vertical: f64 = wheels
+            .iter()
+            .flat_map(|w| w.patches().iter())
+            .map(|p| p.normal_force * p.contact.contact_angle.cos())
+            .sum();
+        assert!(
+            (vertical / (2.0 * WHEEL_LOAD) - 1.0).abs() < 1e-3,
+            "patch forces carry {vertical} N of {} N",
+            2.0 * WHEEL_LOAD
+        );
+    }
+}
+
+#[test]
+fn elastic_contact_is_mirror_symmetric() {
+    let pair = nominal_pair();
+    let settings = ElasticSettings::new(material(), WHEEL_LOAD);
+    let tables = elastic_row(&pair, 0.008, 2e-4, &settings);
+    let n = tables.grid.y_count;
+    for i in 0..n {
+        let [l, r] = tables.entries[i].elastic.unwrap();
+        let [ml, mr] = tables.entries[n - 1 - i].elastic.unwrap();
+        for (a, b) in [(l, mr), (r, ml)] {
+            assert!((a.contact.rolling_radius - b.contact.rolling_radius).abs() < 1e-9);
+            assert!((a.contact.contact_angle - b.contact.contact_angle).abs() < 1e-7);
+            assert!((a.contact.lateral_arm - b.contact.lateral_arm).abs() < 1e-9);
+            assert!((a.normal_force / b.normal_force - 1.0).abs() < 1e-6);
+            assert_eq!(a.patch_count, b.patch_count);
+        }
+    }
+}
+
+#[test]
+fn elastic_delta_r_is_converged_in_the_strip_width() {
+    let pair = nominal_pair();
+    let coarse = ElasticSettings::new(material(), WHEEL_LOAD);
+    let fine = ElasticSettings {
+        strip_width: 4e-5,
+        ..coarse
+    };
+    let a = elastic_delta_r(&elastic_row(&pair, 0.006, 2e-4, &coarse));
+    let b = elastic_delta_r(&elastic_row(&pair, 0.006, 2e-4, &fine));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 2e-6,
+        "0.1 vs 0.04 mm strips: Δr differs by {:.2} um",
+        worst * 1e6
+    );
+}
+
+/// A conical wheel (straight generator at angle `gamma`, rolling radius `r`) on a rail head
+/// of radius `r_rail`: the gap across is `y² / (2 r_rail)`, Hertzian.
+fn cone_on_cylinder(r: f64, gamma: f64, r_rail: f64, step: f64) -> Vec<Strip> {
+    let half = 0.02;
+    let n = (2.0 * half / step).round() as usize + 1;
+    (0..n)
+        .map(|i| {
+            let s = -half + i as f64 * step;
+            Strip {
+                s,
+                width: step,
+                gap: s * s / (2.0 * r_rail) / gamma.cos(),
+                cos_angle: gamma.cos(),
+                curv_x: gamma.cos() / r,
+            }
+        })
+        .collect()
+}
+
+/// How close Kik–Piotrowski with its fixed ε = 0.55 comes to Hertz for one rail-head radius:
+/// bounds on |ours/Hertz − 1| of the approach, `a`, `b`, the area, and on the creep-force
+/// difference in μN.
+struct HertzBounds {
+    r_rail: f64,
+    approach: f64,
+    a: f64,
+    b: f64,
+    area: f64,
+    creep: f64,
+}
+
+/// The method's region follows the gap's contour (semi-axis ratio sqrt(B/A)) where Hertz's
+/// ellipse is more slender, and ε = 0.55 is 10 % above the 0.5 that is exact for a circle:
+/// the near-circular UIC60 crown contact (R 300 mm) comes within 1.4 % (a), 5.2 % (b),
+/// 6.7 % (area), 2.1 % μN (creep), slender ellipses within 3 % in approach but up to 20 % in
+/// `b` (measured; README validation table). The bounds sit just above those values, so a
+/// change of the method shows.
+const HERTZ_CASES: [HertzBounds; 3] = [
+    HertzBounds {
+        r_rail: 0.3,
+        approach: 0.05,
+        a: 0.05,
+        b: 0.06,
+        area: 0.075,
+        creep: 0.025,
+    },
+    HertzBounds {
+        r_rail: 0.15,
+        approach: 0.05,
+        a: 0.05,
+        b: 0.13,
+        area: 0.09,
+        creep: 0.035,
+    },
+    HertzBounds {
+        r_rail: 0.08,
+        approach: 0.05,
+        a: 0.08,
+        b: 0.21,
+        area: 0.12,
+        creep: 0.055,
+    },
+];
+
+#[test]
+fn conical_wheel_on_a_cylindrical_rail_head_comes_close_to_hertz() {
+    let (r, gamma, load) = (0.375, 0.05, WHEEL_LOAD);
+    let m = material();
+    for case in HERTZ_CASES {
+        let r_rail = case.r_rail;
+        let strips = cone_on_cylinder(r, gamma, r_rail, 2e-5);
+        let solved = carry_load(&strips, load, m, 2e-3).unwrap();
+        assert_eq!(solved.patches.len(), 1);
+        let p = &solved.patches[0];
+        let normal = p.normal_force;
+        let semi_b = 0.5 * p.width(&strips);
+        let semi_a = p.half_length.iter().copied().fold(0.0, f64::max);
+        let area = p.area(&strips);
+        let hertz = hertz_shape(gamma.cos() / r, 1.0 / r_rail, m).unwrap();
+        let ellipse = hertz.ellipse(normal);
+        let hertz_area = std::f64::consts::PI * ellipse.a * ellipse.b;
+        for (what, ours, theirs, bound) in [
+            (
+                "approach",
+                p.penetration,
+                hertz.approach(normal),
+                case.approach,
+            ),
+            ("a", semi_a, ellipse.a, case.a),
+            ("b", semi_b, ellipse.b, case.b),
+            ("area", area, hertz_area, case.area),
+        ] {
+            assert!(
+                (ours / theirs - 1.0).abs() < bound,
+                "R_rail {r_rail}: {what} {ours:.5e} vs Hertz {theirs:.5e}"
+            );
+        }
+        // Creep forces of the equivalent ellipse (as the model table builds it) against the
+        // Hertz ellipse, same kernel, over the creepage range of hunting.
+        let patch = |a: f64, b: f64| {
+            let c = creep_coefficients(a / b, 0.3).unwrap();
+            Patch {
+                a,
+                b,
+                mu_n: 0.3 * normal,
+                g: 8e10,
+                c11: c.c11,
+                c22: c.c22,
+                c23: c.c23,
+            }
+        };
+        let ours = patch(area / (std::f64::consts::PI * semi_b), semi_b);
+        let theirs = patch(ellipse.a, ellipse.b);
+        for (xi, eta, phi) in [
+            (1e-4, 0.0, 0.0),
+            (0.0, 5e-4, 0.0),
+            (-1e-3, 2e-3, 0.1),
+            (3e-3, -1e-3, -0.5),
+            (0.0, 0.0, 1.0),
+        ] {
+            let c = Creepage { xi, eta, phi };
+            let (f1, f2) = (creep_forces(&ours, c), creep_forces(&theirs, c));
+            let err = (f1.fx - f2.fx).abs().max((f1.fy - f2.fy).abs()) / (0.3 * normal);
+            assert!(
+                err < case.creep,
+                "R_rail {r_rail}, creepage {c:?}: {err:.4} muN"
+            );
+        }
+    }
+}
