@@ -5,9 +5,7 @@
 
 use railstab::contact::elastic::{carry_load, Strip};
 use railstab::contact::{creep_coefficients, creep_forces, hertz_shape, Creepage, Material, Patch};
-use railstab::geometry::{
-    ContactPair, ContactTables, ElasticSettings, RollModel, TableGrid, TrackLayout,
-};
+use railstab::geometry::{ContactPair, ContactTables, ElasticSettings, TableGrid, TrackLayout};
 use railstab::profile::resolve;
 use railstab::profile::ProfileKind;
 
@@ -284,5 +282,118 @@ fn conical_wheel_on_a_cylindrical_rail_head_comes_close_to_hertz() {
                 "R_rail {r_rail}, creepage {c:?}: {err:.4} muN"
             );
         }
+    }
+}
+
+/// The cheaper choice (the equivalent table at the static wheel load, semi-axes scaled with
+/// `N^{1/3}`, bilinear in y_rel and yaw) against the exact elastic contact at the actual
+/// pose and load, on the states of a hunting cycle (straight, 60 m/s) and a curving run
+/// (R 600 m, 30 m/s): largest differences of rolling radius, contact angle, semi-axes and
+/// creep forces (at the run's creepages, in μN). Prints the table the README quotes.
+/// `cargo test --release --test elastic_contact -- --ignored --nocapture`.
+#[test]
+#[ignore = "slow: two 600 m runs and 2400 exact contact solutions (about a minute)"]
+fn equivalent_table_against_the_exact_elastic_contact_on_run_states() {
+    use railstab::model::{track_lateral, wheelset, WS_Y, WS_YAW};
+    use railstab::simulate::{Precision, RunCase, Simulation, StepSize};
+    use railstab::track::{CantRule, Track, Turn};
+    use railstab::vehicle::Vehicle;
+    let vehicle = Vehicle::hsfv1();
+    let sim = Simulation::from_profiles(vehicle.clone(), "s1002", "uic60").unwrap();
+    let pair = nominal_pair();
+    let curve = Track::new(600.0, Turn::Left, CantRule::default()).unwrap();
+    for (label, track, v) in [
+        ("hunting, straight 60 m/s", Track::straight(), 60.0),
+        ("curving, R 600 m 30 m/s", curve, 30.0),
+    ] {
+        let case = RunCase {
+            track,
+            speed_mps: v,
+            y0_m: 0.0045,
+            yaw0_rad: 0.0,
+            distance_m: 600.0,
+            dt_s: sim.step_rule(StepSize::Auto).dt_at(v),
+            precision: Precision::F64,
+            early_stop: false,
+        };
+        let run = sim.run(&case, Some(2.0)).unwrap();
+        let series = run.series.unwrap();
+        let track_case = sim.track_case(&case.track, v).unwrap();
+        let model = sim.model(&track_case);
+        let (mut d_r, mut d_angle, mut d_a, mut d_b, mut d_creep) =
+            (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let mut roll = 0.0;
+        for x in series.states.iter().skip(series.states.len() / 2) {
+            let report = model.contact_report(x);
+            for i in 0..2 {
+                let w = wheelset(i);
+                let y_rel = x[w + WS_Y] - x[track_lateral(i)];
+                let yaw = x[w + WS_YAW];
+                let rigid = pair.solve(y_rel, yaw, roll).unwrap();
+                roll = rigid.roll;
+                let table = model.table.sample(y_rel, yaw);
+                for j in 0..2 {
+                    let wheel = report.wheels[i][j];
+                    let e = table.wheels[j];
+                    let load = wheel.normal * e.contact_angle.cos();
+                    let settings = ElasticSettings::new(material(), load);
+                    let side = if j == 0 {
+                        railstab::geometry::WheelSide::Left
+                    } else {
+                        railstab::geometry::WheelSide::Right
+                    };
+                    let exact = railstab::geometry::elastic::elastic_wheel(
+                        &pair, side, &rigid, y_rel, yaw, &settings,
+                    )
+                    .unwrap();
+                    let shares = exact.load_shares();
+                    let (ea, eb) = exact
+                        .patches()
+                        .iter()
+                        .zip(&shares)
+                        .fold((0.0, 0.0), |(a, b), (p, s)| {
+                            (a + s * p.semi_a, b + s * p.semi_b)
+                        });
+                    let root = wheel.normal.cbrt();
+                    let (ta, tb) = (e.coeff_a * root, e.coeff_b * root);
+                    d_r = d_r.max((exact.contact.rolling_radius - e.rolling_radius).abs());
+                    d_angle = d_angle.max((exact.contact.contact_angle - e.contact_angle).abs());
+                    d_a = d_a.max((ta / ea - 1.0).abs());
+                    d_b = d_b.max((tb / eb - 1.0).abs());
+                    let patch = |a: f64, b: f64| {
+                        let c = creep_coefficients(a / b, 0.3).unwrap();
+                        Patch {
+                            a,
+                            b,
+                            mu_n: 0.3 * wheel.normal,
+                            g: 8e10,
+                            c11: c.c11,
+                            c22: c.c22,
+                            c23: c.c23,
+                        }
+                    };
+                    let c = Creepage {
+                        xi: wheel.creepage[0],
+                        eta: wheel.creepage[1],
+                        phi: wheel.creepage[2],
+                    };
+                    let (f1, f2) = (
+                        creep_forces(&patch(ta, tb), c),
+                        creep_forces(&patch(ea, eb), c),
+                    );
+                    d_creep = d_creep.max(
+                        (f1.fx - f2.fx).abs().max((f1.fy - f2.fy).abs()) / (0.3 * wheel.normal),
+                    );
+                }
+            }
+        }
+        eprintln!(
+            "{label}: rolling radius {:.1} um, contact angle {:.2} mrad, a {:.1} %, b {:.1} %, creep {:.2} % muN",
+            d_r * 1e6, d_angle * 1e3, d_a * 100.0, d_b * 100.0, d_creep * 100.0
+        );
+        assert!(
+            d_r < 1e-4 && d_angle < 0.05 && d_creep < 0.1,
+            "{label}: the equivalent table is far off"
+        );
     }
 }

@@ -177,22 +177,37 @@ fn asinh_antiderivative(l: f64, t: f64) -> f64 {
     if t == 0.0 {
         return 0.0;
     }
-    t * (l / t.abs()).asinh() + l * (t / l).asinh()
+    let at = t.abs();
+    t.signum() * (at * asinh_positive(l / at) + l * asinh_positive(at / l))
+}
+
+/// `asinh(x)` for `x > 0` as `ln(x + sqrt(x² + 1))` (cheaper than the library's careful
+/// version; relative error ~1e-15 for the ratios met here, 1e-4…1e4).
+fn asinh_positive(x: f64) -> f64 {
+    (x + (x * x + 1.0).sqrt()).ln()
 }
 
 /// `∫_{−π/2}^{π/2} (cos²θ − cos θ) / sqrt(sin²θ + σ²) dθ` (16-point Gauss–Legendre on each
 /// half; the integrand is bounded and even).
 fn bounded_rest(sigma: f64) -> f64 {
-    let half = 0.25 * std::f64::consts::PI;
-    2.0 * GAUSS_16
+    let sigma2 = sigma * sigma;
+    half_angle_rule()
         .iter()
-        .map(|&(x, w)| {
-            let theta = half * (1.0 + x);
-            let (sn, c) = theta.sin_cos();
-            w * (c * c - c) / (sn * sn + sigma * sigma).sqrt()
+        .map(|&(w, sn2, numerator)| w * numerator / (sn2 + sigma2).sqrt())
+        .sum()
+}
+
+/// The rule of [`bounded_rest`] on θ ∈ [0, π/2], doubled for the even integrand: per node
+/// the weight, sin²θ and cos²θ − cos θ (computed once).
+fn half_angle_rule() -> &'static [(f64, f64, f64); 16] {
+    static RULE: std::sync::OnceLock<[(f64, f64, f64); 16]> = std::sync::OnceLock::new();
+    RULE.get_or_init(|| {
+        let half = 0.25 * std::f64::consts::PI;
+        GAUSS_16.map(|(x, w)| {
+            let (sn, c) = (half * (1.0 + x)).sin_cos();
+            (2.0 * half * w, sn * sn, c * c - c)
         })
-        .sum::<f64>()
-        * half
+    })
 }
 
 /// Gauss–Legendre nodes and weights on [−1, 1], 16 points.
@@ -233,8 +248,9 @@ pub struct LoadedContact {
 }
 
 /// Solves for the rigid vertical approach at which the patches' vertical forces carry
-/// `vertical_load` [N] (bisection in log(approach), the vertical force grows with approach),
-/// up to an approach of `max_approach` [m].
+/// `vertical_load` [N], up to an approach of `max_approach` [m]: secant steps on
+/// log(force) against log(approach) (the force grows about as approach^1.5), kept inside a
+/// bracket that falls back to bisection; to 1e-10 relative in force.
 pub fn carry_load(
     strips: &[Strip],
     vertical_load: f64,
@@ -244,43 +260,63 @@ pub fn carry_load(
     if !(vertical_load.is_finite() && vertical_load > 0.0) {
         return Err(ElasticError::BadLoad(vertical_load));
     }
-    let vertical = |d: f64| -> f64 {
-        patches_at(strips, d, material)
-            .iter()
-            .map(|p| p.vertical(strips))
-            .sum()
+    let carried = |d: f64| -> (Vec<PatchLoad>, f64) {
+        let patches = patches_at(strips, d, material);
+        let v = patches.iter().map(|p| p.vertical(strips)).sum();
+        (patches, v)
     };
-    let (mut lo, mut hi) = (1e-10_f64, max_approach);
-    if vertical(hi) < vertical_load {
+    let (mut lo, mut hi) = (1e-12_f64, max_approach);
+    if carried(hi).1 < vertical_load {
         return Err(ElasticError::TooDeep {
             load: vertical_load,
             max_approach,
         });
     }
-    for _ in 0..100 {
-        let mid = (lo * hi).sqrt();
-        if vertical(mid) < vertical_load {
-            lo = mid;
+    let target = vertical_load.ln();
+    let mut d = 1e-4_f64.min(0.5 * max_approach);
+    let mut previous: Option<(f64, f64)> = None;
+    for _ in 0..200 {
+        let (mut patches, v) = carried(d);
+        let residual = if v > 0.0 { v.ln() - target } else { -1e3 };
+        if residual.abs() < 1e-10 || hi / lo < 1.0 + 1e-12 {
+            // Scale the loads so that they carry the load exactly.
+            let f = vertical_load / v;
+            for p in &mut patches {
+                p.normal_force *= f;
+                p.loads.iter_mut().for_each(|n| *n *= f);
+            }
+            return Ok(LoadedContact {
+                approach: d,
+                patches,
+            });
+        }
+        if residual < 0.0 {
+            lo = d;
         } else {
-            hi = mid;
+            hi = d;
         }
-        if hi / lo < 1.0 + 1e-9 {
-            break;
-        }
+        let slope = match previous {
+            Some((pd, pr)) if v > 0.0 && (d.ln() - pd).abs() > 1e-14 => {
+                (residual - pr) / (d.ln() - pd)
+            }
+            _ => 1.5,
+        };
+        previous = (v > 0.0).then_some((d.ln(), residual));
+        let step = if slope > 0.1 {
+            (d.ln() - residual / slope).exp()
+        } else {
+            f64::NAN
+        };
+        d = if step > lo && step < hi {
+            step
+        } else {
+            (lo * hi).sqrt()
+        };
     }
-    // Scale the final loads so that they carry the load exactly (the bisection leaves a
-    // relative error below 1e-9 in approach).
-    let approach = 0.5 * (lo + hi);
-    let mut patches = patches_at(strips, approach, material);
-    let carried: f64 = patches.iter().map(|p| p.vertical(strips)).sum();
-    if carried > 0.0 {
-        let f = vertical_load / carried;
-        for p in &mut patches {
-            p.normal_force *= f;
-            p.loads.iter_mut().for_each(|n| *n *= f);
-        }
-    }
-    Ok(LoadedContact { approach, patches })
+    Err(ElasticError::TooDeep {
+        load: vertical_load,
+        max_approach,
+    })
 }
 
 #[cfg(test)]

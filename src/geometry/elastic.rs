@@ -8,7 +8,7 @@
 //! band moves its load centre smoothly: this is what removes the rigid Δr jumps.
 
 use super::layout::{ContactPair, WheelSide, SAMPLE_STEP};
-use super::search::{ContactSolution, GeometryError, WheelContact};
+use super::search::{ContactSolution, GeometryError, WheelContact, WheelSlice};
 use crate::contact::elastic::{carry_load, PatchLoad, Strip};
 use crate::contact::Material;
 
@@ -83,10 +83,14 @@ impl ElasticWheel {
     }
 }
 
-/// A slice's strip and its contact description.
+/// Gaps above the lowest beyond which no strip is sampled [m]: ten times the deepest
+/// approach a wheel load reaches on this pair (≈ 0.15 mm at 85 kN on the flange).
+const GAP_WINDOW: f64 = 1.5e-3;
+
+/// The strips of one wheel and the slices they came from (`None`: no contact possible).
 struct Sliced {
     strips: Vec<Strip>,
-    contacts: Vec<WheelContact>,
+    slices: Vec<Option<WheelSlice>>,
 }
 
 /// Strips of one wheel at the rigid pose of `solution` (gaps measured from the lowest).
@@ -99,7 +103,7 @@ fn strips_of(
     strip_width: f64,
 ) -> Sliced {
     let stride = ((strip_width / SAMPLE_STEP).round() as usize).max(1);
-    let slices = pair.wheel_slices(side, y_rel, yaw, solution.roll, stride);
+    let slices = pair.wheel_slices(side, y_rel, yaw, solution.roll, stride, GAP_WINDOW);
     let lowest = slices
         .iter()
         .flatten()
@@ -107,42 +111,40 @@ fn strips_of(
         .fold(f64::INFINITY, f64::min);
     let step = stride as f64 * SAMPLE_STEP;
     let mut arc = 0.0;
-    let mut strips = Vec::with_capacity(slices.len());
-    let mut contacts = Vec::with_capacity(slices.len());
-    for slice in &slices {
-        let (strip, contact) = match slice {
-            Some(s) => {
-                let width = step * (1.0 + s.profile_slope * s.profile_slope).sqrt();
-                arc += width;
-                (
-                    Strip {
-                        s: arc - 0.5 * width,
+    let strips = slices
+        .iter()
+        .map(|slice| {
+            let (width, strip) = match slice {
+                Some(s) => {
+                    let width = step * (1.0 + s.profile_slope * s.profile_slope).sqrt();
+                    let strip = Strip {
+                        s: 0.0,
                         width,
                         gap: s.gap - lowest,
-                        cos_angle: s.contact.contact_angle.cos(),
-                        curv_x: s.contact.curv_x,
-                    },
-                    s.contact,
-                )
-            }
-            None => {
-                arc += step;
-                (
+                        cos_angle: s.contact_angle.cos(),
+                        curv_x: s.curv_x,
+                    };
+                    (width, strip)
+                }
+                None => (
+                    step,
                     Strip {
-                        s: arc - 0.5 * step,
+                        s: 0.0,
                         width: step,
                         gap: f64::INFINITY,
                         cos_angle: 1.0,
                         curv_x: 1.0,
                     },
-                    WheelContact::default(),
-                )
+                ),
+            };
+            arc += width;
+            Strip {
+                s: arc - 0.5 * width,
+                ..strip
             }
-        };
-        strips.push(strip);
-        contacts.push(contact);
-    }
-    Sliced { strips, contacts }
+        })
+        .collect();
+    Sliced { strips, slices }
 }
 
 /// Load-weighted mean of the contact descriptions (`weights` over `contacts`); the contact
@@ -176,9 +178,17 @@ fn weighted_contact(contacts: &[WheelContact], weights: &[f64]) -> WheelContact 
     }
 }
 
-fn summarise(patch: &PatchLoad, sliced: &Sliced) -> PatchSummary {
+fn summarise(
+    patch: &PatchLoad,
+    sliced: &Sliced,
+    describe: &dyn Fn(&WheelSlice) -> WheelContact,
+) -> PatchSummary {
     let range = patch.first..patch.first + patch.loads.len();
-    let contact = weighted_contact(&sliced.contacts[range], &patch.loads);
+    let contacts: Vec<WheelContact> = sliced.slices[range]
+        .iter()
+        .map(|s| s.as_ref().map_or_else(WheelContact::default, describe))
+        .collect();
+    let contact = weighted_contact(&contacts, &patch.loads);
     let semi_b = 0.5 * patch.width(&sliced.strips);
     let area = patch.area(&sliced.strips);
     PatchSummary {
@@ -216,7 +226,11 @@ pub fn elastic_wheel(
         .patches
         .iter()
         .filter(|p| p.normal_force > 0.0)
-        .map(|p| summarise(p, &sliced))
+        .map(|p| {
+            summarise(p, &sliced, &|s| {
+                pair.describe_slice(side, y_rel, yaw, solution.roll, s)
+            })
+        })
         .collect();
     if summaries.len() > MAX_PATCHES {
         summaries.sort_by(|a, b| b.normal_force.total_cmp(&a.normal_force));

@@ -343,19 +343,28 @@ fn rail_profile_y(rail: &PlacedRail, s_out: f64) -> f64 {
 }
 
 /// One slice of a wheel at a pose, for the elastic contact: its vertical gap to the rail and
-/// its contact description (as if it were the contact point).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// what the strip integration needs; [`ContactPair::describe_slice`] gives the rest.
+#[derive(Debug, Clone, Copy)]
 pub struct WheelSlice {
-    /// Vertical gap to the rail [m] (may be negative: the pose's common gap is not removed).
+    /// Vertical gap to the rail [m] (the pose's common gap is not removed).
     pub gap: f64,
     /// Slope of the wheel profile there (`dz/dy` in the wheel's own outward frame).
     pub profile_slope: f64,
-    pub contact: WheelContact,
+    /// Contact angle of the slice [rad] (profile angle plus the side's roll).
+    pub contact_angle: f64,
+    /// Relative curvature in the rolling direction, `cos(profile angle) / r` [1/m].
+    pub curv_x: f64,
+    probe: Probe,
 }
+
+/// Coarse-scan spacing of [`ContactPair::wheel_slices`], in profile samples (0.5 mm).
+const SLICE_SCAN: usize = 25;
 
 impl ContactPair {
     /// The slices of one wheel every `stride` profile samples at the pose (`y_rel`, `yaw`,
-    /// `roll`), in profile order; `None` where a slice does not land on the rail.
+    /// `roll`), in profile order: `None` where a slice does not land on the rail or lies in
+    /// a 0.5 mm scan cell whose two ends are both more than `gap_window` [m] above the
+    /// wheel's lowest scanned gap (a smooth profile cannot dip by that much inside a cell).
     pub fn wheel_slices(
         &self,
         side: WheelSide,
@@ -363,20 +372,54 @@ impl ContactPair {
         yaw: f64,
         roll: f64,
         stride: usize,
+        gap_window: f64,
     ) -> Vec<Option<WheelSlice>> {
         let pose = Pose::new(y_rel, yaw, roll);
         let wheel = self.wheel(side);
         let rail = self.rail(side);
-        (0..wheel.curve.z.len())
+        let n = wheel.curve.z.len();
+        let position = |i: usize| wheel.curve.start + i as f64 * SAMPLE_STEP;
+        let gap =
+            |i: usize| probe(wheel, rail, side, pose, position(i)).map_or(f64::INFINITY, |p| p.gap);
+        let scan: Vec<f64> = (0..n).step_by(SLICE_SCAN).map(gap).collect();
+        let lowest = scan.iter().copied().fold(f64::INFINITY, f64::min);
+        let near = |i: usize| {
+            let k = i / SLICE_SCAN;
+            let ends = [scan[k], *scan.get(k + 1).unwrap_or(&scan[k])];
+            ends.iter().any(|&g| g < lowest + gap_window)
+        };
+        let roll_side = side.sign() * pose.roll;
+        (0..n)
             .step_by(stride.max(1))
             .map(|i| {
-                let s = wheel.curve.start + i as f64 * SAMPLE_STEP;
-                probe(wheel, rail, side, pose, s).map(|p| WheelSlice {
-                    gap: p.gap,
-                    profile_slope: wheel.curve.eval(s).1,
-                    contact: self.describe(side, pose, &p),
+                if !near(i) {
+                    return None;
+                }
+                let s = position(i);
+                probe(wheel, rail, side, pose, s).map(|p| {
+                    let (w, dw) = wheel.curve.eval(s);
+                    let profile_angle = dw.atan();
+                    WheelSlice {
+                        gap: p.gap,
+                        profile_slope: dw,
+                        contact_angle: profile_angle + roll_side,
+                        curv_x: profile_angle.cos() / (wheel.r0 - w),
+                        probe: p,
+                    }
                 })
             })
             .collect()
+    }
+
+    /// The full contact description of a slice from [`Self::wheel_slices`] at the same pose.
+    pub fn describe_slice(
+        &self,
+        side: WheelSide,
+        y_rel: f64,
+        yaw: f64,
+        roll: f64,
+        slice: &WheelSlice,
+    ) -> WheelContact {
+        self.describe(side, Pose::new(y_rel, yaw, roll), &slice.probe)
     }
 }
