@@ -1,8 +1,24 @@
-//! Benchmark: building the default S1002/UIC60 contact tables (±15 mm × 0.1 mm × 9 yaws).
+//! Benchmark: building the default S1002/UIC60 contact tables (±15 mm × 0.1 mm × 9 yaws),
+//! rigid and elastic, and the elastic contact of one wheel at one pose (what each of the
+//! 2 × 2709 elastic table entries costs).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use railstab::geometry::{ContactPair, ContactTables, TableGrid, TrackLayout};
+use railstab::contact::Material;
+use railstab::geometry::elastic::elastic_wheel;
+use railstab::geometry::{
+    ContactPair, ContactTables, ElasticSettings, TableGrid, TrackLayout, WheelSide,
+};
 use railstab::profile::{resolve, ProfileKind};
+
+fn pair() -> ContactPair {
+    let wheel = resolve("s1002", ProfileKind::Wheel).unwrap();
+    let rail = resolve("uic60", ProfileKind::Rail).unwrap();
+    ContactPair::new(&wheel, &rail, TrackLayout::standard(0.375)).unwrap()
+}
+
+fn settings() -> ElasticSettings {
+    ElasticSettings::new(Material::from_shear_modulus(8e10, 0.3), 85_307.0)
+}
 
 fn default_tables(c: &mut Criterion) {
     let wheel = resolve("s1002", ProfileKind::Wheel).unwrap();
@@ -14,11 +30,29 @@ fn default_tables(c: &mut Criterion) {
             ContactTables::build(&pair, &grid).unwrap()
         })
     });
+    let pair = pair();
+    c.bench_function("elastic tables s1002/uic60 301x9", |b| {
+        b.iter(|| ContactTables::build_elastic(&pair, &grid, &settings()).unwrap())
+    });
+}
+
+fn one_elastic_contact(c: &mut Criterion) {
+    let pair = pair();
+    let settings = settings();
+    for y in [0.0, 0.003, 0.0055] {
+        let rigid = pair.solve(y, 0.0, 0.0).unwrap();
+        c.bench_function(
+            &format!("elastic contact one wheel y_rel {} mm", y * 1e3),
+            |b| {
+                b.iter(|| elastic_wheel(&pair, WheelSide::Left, &rigid, y, 0.0, &settings).unwrap())
+            },
+        );
+    }
 }
 
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = default_tables
+    targets = default_tables, one_elastic_contact
 }
 criterion_main!(benches);

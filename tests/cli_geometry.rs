@@ -67,3 +67,84 @@ fn conicity_prints_a_value_and_rejects_bad_input() {
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("gauge"));
 }
+
+/// The table columns of one run of `tables` with `extra` options: header and rows.
+fn table_rows(extra: &[&str]) -> (Vec<String>, Vec<Vec<f64>>) {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("t.csv");
+    let mut args = vec![
+        "tables",
+        "--y-max",
+        "0.001",
+        "--yaw-count",
+        "1",
+        "--yaw-max",
+        "0",
+    ];
+    args.extend_from_slice(extra);
+    args.extend_from_slice(&["-o", csv.to_str().unwrap()]);
+    ok(&args);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn tables_contact_option_switches_the_elastic_columns_and_load() {
+    let (rigid_header, rigid) = table_rows(&["--contact", "rigid"]);
+    assert!(!rigid_header.iter().any(|c| c.starts_with("elastic")));
+    let (header, elastic) = table_rows(&[]);
+    let col = |name: &str| header.iter().position(|c| c == name).unwrap();
+    for name in [
+        "patches_left",
+        "patch1_share_left",
+        "semi_b_right_m",
+        "approach_left_m",
+    ] {
+        col(name);
+    }
+    // The rigid columns are the same; the elastic Δr has no centre jump.
+    for (r, e) in rigid.iter().zip(&elastic) {
+        assert_eq!(r[..], e[..rigid[0].len()]);
+    }
+    let dr = col("elastic_delta_r_m");
+    let largest_step = elastic
+        .windows(2)
+        .map(|w| (w[1][dr] - w[0][dr]).abs())
+        .fold(0.0, f64::max);
+    assert!(largest_step < 5e-5, "elastic Δr step {largest_step}");
+    // Half the load: a smaller approach.
+    let (_, light) = table_rows(&["--wheel-load", "42650"]);
+    let a = col("approach_left_m");
+    assert!(light[10][a] < 0.8 * elastic[10][a]);
+    let bad = railstab(&["tables", "--wheel-load", "-5"]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--wheel-load"));
+}
+
+#[test]
+fn conicity_offers_the_elastic_contact() {
+    let value = |extra: &[&str]| -> f64 {
+        let mut args = vec!["conicity", "--amplitude", "0.001"];
+        args.extend_from_slice(extra);
+        let text = String::from_utf8(ok(&args).stdout).unwrap();
+        text.lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .nth(1)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let (rigid, elastic) = (value(&[]), value(&["--contact", "elastic"]));
+    // The rigid centre jump doubles the small-amplitude conicity.
+    assert!(
+        rigid > 0.3 && elastic > 0.1 && elastic < 0.25,
+        "{rigid} {elastic}"
+    );
+}

@@ -284,3 +284,29 @@ fn ramp_and_continuation_report_a_critical_speed_line() {
     let bad = railstab(&["ramp", "--from", "20", "--to", "30"]);
     assert_eq!(bad.status.code(), Some(1));
 }
+
+#[test]
+fn simulate_contact_option_chooses_the_tables() {
+    // At 10 m/s the rigid tables' centre jump keeps a 1 mm cycle; with the elastic ones the
+    // motion decays (still a few µm in the tail of 300 m).
+    let ptp = |contact: &str| -> f64 {
+        let out = ok(&[
+            "simulate",
+            "--v",
+            "10",
+            "--distance",
+            "300",
+            "--contact",
+            contact,
+            "--json",
+        ]);
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        json["ptp_m"].as_f64().unwrap()
+    };
+    let (rigid, elastic) = (ptp("rigid"), ptp("elastic"));
+    assert!(rigid > 5e-4, "rigid p-t-p {rigid}");
+    assert!(
+        elastic < 0.1 * rigid,
+        "elastic p-t-p {elastic}, rigid {rigid}"
+    );
+}

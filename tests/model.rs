@@ -75,7 +75,9 @@ fn settled_run_stops_early_with_the_metrics_of_the_full_run() {
     assert_eq!(f.class, RunClass::Stationary);
     assert_eq!(f.settled_m, None);
     let at = e.settled_m.expect("the early-stop run settles");
-    assert!((200.0..1000.0).contains(&at), "settled at {at} m");
+    // Two complete 100 m windows at the earliest (the last sample of the second is at
+    // 199.95 m), long before the 2000 m.
+    assert!((199.0..1000.0).contains(&at), "settled at {at} m");
     for (what, a, b) in [
         ("y_max", e.y_max_m, f.y_max_m),
         ("y_min", e.y_min_m, f.y_min_m),
@@ -91,12 +93,12 @@ fn settled_run_stops_early_with_the_metrics_of_the_full_run() {
     assert!((ye - yf).abs() < 1e-6, "final y_lw: early {ye}, full {yf}");
 }
 
-/// Early stop on a steady cycle: the 40 m/s hunting run (2 mm p-t-p) stops long before its
+/// Early stop on a steady cycle: the 60 m/s hunting run (4 mm p-t-p) stops long before its
 /// 2000 m with the class, metrics and wavelength of the full run.
 #[test]
 fn steady_cycle_stops_early_with_the_metrics_of_the_full_run() {
     let sim = hsfv1();
-    let full_case = case(Track::straight(), 40.0, 0.0045, 2000.0);
+    let full_case = case(Track::straight(), 60.0, 0.0045, 2000.0);
     let early_case = RunCase {
         early_stop: true,
         ..full_case.clone()
@@ -265,11 +267,20 @@ fn assert_step_halving(base: &RunCase) -> (Vec<f64>, f64) {
 
 /// The automatic step at low speed, where the creep-damped modes set it (1.5e-4 s at
 /// 5 m/s, 3.1e-4 s at 10 m/s): halving it changes the run's metrics (max, min, p-t-p,
-/// frequency over the tail) by less than 1 %.
+/// frequency over the tail) by less than 1 % — on the elastic tables (the decay from 4.5 mm)
+/// and on the rigid ones, whose centre jump keeps a 1 mm cycle at these speeds (the more
+/// demanding signal: the cycle is lost at λ·dt above ~2.3).
 #[test]
 fn automatic_step_is_converged_at_low_speed() {
-    let sim = hsfv1();
-    for (v, distance) in [(5.0, 80.0), (10.0, 250.0)] {
+    let mut rigid_vehicle = Vehicle::hsfv1();
+    rigid_vehicle.contact.contact_model = railstab::contact::ContactModel::Rigid;
+    let rigid = Simulation::from_profiles(rigid_vehicle, "s1002", "uic60").unwrap();
+    for (sim, v, distance) in [
+        (hsfv1(), 5.0, 80.0),
+        (hsfv1(), 10.0, 250.0),
+        (&rigid, 5.0, 80.0),
+        (&rigid, 10.0, 250.0),
+    ] {
         let base = case(Track::straight(), v, 0.0045, distance);
         assert!(base.dt_s < railstab::simulate::MAX_AUTO_DT_S);
         let half = RunCase {

@@ -357,13 +357,15 @@ pub struct WheelSlice {
     probe: Probe,
 }
 
-/// Coarse-scan spacing of [`ContactPair::wheel_slices`], in profile samples (0.5 mm).
-const SLICE_SCAN: usize = 25;
+/// Coarse-scan spacing of [`ContactPair::wheel_slices`], in profile samples (1 mm: within a
+/// cell a profile of curvature radius >= 5 mm dips at most 25 µm below its ends, far less
+/// than the window).
+const SLICE_SCAN: usize = 50;
 
 impl ContactPair {
     /// The slices of one wheel every `stride` profile samples at the pose (`y_rel`, `yaw`,
     /// `roll`), in profile order: `None` where a slice does not land on the rail or lies in
-    /// a 0.5 mm scan cell whose two ends are both more than `gap_window` [m] above the
+    /// a 1 mm scan cell whose two ends are both more than `gap_window` [m] above the
     /// wheel's lowest scanned gap (a smooth profile cannot dip by that much inside a cell).
     pub fn wheel_slices(
         &self,

@@ -1,8 +1,9 @@
 //! The contact tables in the form the right-hand side reads: per (yaw, y_rel) entry the
 //! rigid-contact roll and height and, per wheel, rolling radius, contact angle, lateral arm,
-//! yaw lead, the Hertz coefficients (`a, b ∝ N^{1/3}`, approach `δ ∝ N^{2/3}`) and Kalker's
-//! coefficients — everything that depends on geometry only, precomputed in f64 and stored
-//! flat (the layout the GPU buffer mirrors), interpolated bilinearly.
+//! yaw lead, the patch coefficients (`a, b ∝ N^{1/3}`, approach `δ ∝ N^{2/3}`) and Kalker's
+//! coefficients — from the elastic contact's loaded patches or from the rigid contact's Hertz
+//! ellipse — precomputed in f64 and stored flat (the layout the GPU buffer mirrors),
+//! interpolated bilinearly.
 
 use crate::contact::{creep_coefficients, hertz_shape, Material};
 use crate::error::InputError;

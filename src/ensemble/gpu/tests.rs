@@ -330,10 +330,10 @@ mod batch {
         ]
     }
 
-    /// A straight run (40 m/s, 1 mm) whose 2 mm cycle is steady within its first 100 m: it
-    /// stops on the cycle at 600 m of its 1500 m.
+    /// A straight run (60 m/s, 4 mm) whose 4 mm cycle is steady within its first 100 m: it
+    /// stops on the cycle at 600 m of its 1500 m (elastic contact tables).
     pub(super) fn steady_cycle() -> Case {
-        case(f64::INFINITY, 40.0, 1e-3, 1500.0)
+        case(f64::INFINITY, 60.0, 4e-3, 1500.0)
     }
 
     /// The first `n` cases of [`mixed_batch`], 30 m each (chunking and fallback tests).
