@@ -47,18 +47,7 @@ fn tables_writes_csv_and_svg() {
 
 #[test]
 fn conicity_prints_a_value_and_rejects_bad_input() {
-    let out = railstab(&["conicity", "--amplitude", "0.003"]);
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
-    let value: f64 = text
-        .lines()
-        .last()
-        .unwrap()
-        .split(',')
-        .nth(1)
-        .unwrap()
-        .parse()
-        .unwrap();
+    let value = conicity(&["--amplitude", "0.003"]);
     assert!(value > 0.05 && value < 0.5, "S1002/UIC60 conicity {value}");
     let bad = railstab(&["conicity", "--amplitude=-1"]);
     assert_eq!(bad.status.code(), Some(1));
@@ -126,22 +115,19 @@ fn tables_contact_option_switches_the_elastic_columns_and_load() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--wheel-load"));
 }
 
+/// The conicity `railstab conicity` prints last with `extra` options.
+fn conicity(extra: &[&str]) -> f64 {
+    let mut args = vec!["conicity"];
+    args.extend_from_slice(extra);
+    let text = String::from_utf8(ok(&args).stdout).unwrap();
+    let last = text.lines().last().unwrap();
+    last.split(',').nth(1).unwrap().parse().unwrap()
+}
+
 #[test]
 fn conicity_offers_the_elastic_contact() {
-    let value = |extra: &[&str]| -> f64 {
-        let mut args = vec!["conicity", "--amplitude", "0.001"];
-        args.extend_from_slice(extra);
-        let text = String::from_utf8(ok(&args).stdout).unwrap();
-        text.lines()
-            .last()
-            .unwrap()
-            .split(',')
-            .nth(1)
-            .unwrap()
-            .parse()
-            .unwrap()
-    };
-    let (rigid, elastic) = (value(&[]), value(&["--contact", "elastic"]));
+    let rigid = conicity(&["--amplitude", "0.001"]);
+    let elastic = conicity(&["--amplitude", "0.001", "--contact", "elastic"]);
     // The rigid centre jump doubles the small-amplitude conicity.
     assert!(
         rigid > 0.3 && elastic > 0.1 && elastic < 0.25,

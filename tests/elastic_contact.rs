@@ -3,7 +3,7 @@
 //! Hertzian, a smooth Δr on the near-conformal S1002/UIC60 pair, load equilibrium, mirror
 //! symmetry and convergence in the strip width.
 
-use railstab::contact::elastic::{carry_load, Strip};
+use railstab::contact::elastic::{carry_load, hertzian_strips, Strip};
 use railstab::contact::{creep_coefficients, creep_forces, hertz_shape, Creepage, Material, Patch};
 use railstab::geometry::{ContactPair, ContactTables, ElasticSettings, TableGrid, TrackLayout};
 use railstab::profile::resolve;
@@ -157,20 +157,7 @@ fn elastic_delta_r_is_converged_in_the_strip_width() {
 /// A conical wheel (straight generator at angle `gamma`, rolling radius `r`) on a rail head
 /// of radius `r_rail`: the gap across is `y² / (2 r_rail)`, Hertzian.
 fn cone_on_cylinder(r: f64, gamma: f64, r_rail: f64, step: f64) -> Vec<Strip> {
-    let half = 0.02;
-    let n = (2.0 * half / step).round() as usize + 1;
-    (0..n)
-        .map(|i| {
-            let s = -half + i as f64 * step;
-            Strip {
-                s,
-                width: step,
-                gap: s * s / (2.0 * r_rail) / gamma.cos(),
-                cos_angle: gamma.cos(),
-                curv_x: gamma.cos() / r,
-            }
-        })
-        .collect()
+    hertzian_strips(r_rail, gamma.cos(), gamma.cos() / r, step, 0.02)
 }
 
 /// How close Kik–Piotrowski with its fixed ε = 0.55 comes to Hertz for one rail-head radius:

@@ -230,6 +230,31 @@ const GAUSS_16: [(f64, f64); 16] = [
     (0.989_400_934_991_649_9, 0.027_152_459_411_754_1),
 ];
 
+/// Strips over ±`half_width` [m] in steps `step` of a Hertzian gap: normal gap `s² / (2 R)`
+/// across (`lateral_radius` R), contact angle with cosine `cos_angle`, longitudinal relative
+/// curvature `curv_x` — a conical wheel on a cylindrical rail head, for checks against Hertz.
+pub fn hertzian_strips(
+    lateral_radius: f64,
+    cos_angle: f64,
+    curv_x: f64,
+    step: f64,
+    half_width: f64,
+) -> Vec<Strip> {
+    let n = (2.0 * half_width / step).round() as usize + 1;
+    (0..n)
+        .map(|i| {
+            let s = -half_width + i as f64 * step;
+            Strip {
+                s,
+                width: step,
+                gap: s * s / (2.0 * lateral_radius) / cos_angle,
+                cos_angle,
+                curv_x,
+            }
+        })
+        .collect()
+}
+
 /// Why the load could not be carried.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ElasticError {
@@ -323,21 +348,8 @@ pub fn carry_load(
 mod tests {
     use super::*;
 
-    /// Strips of a Hertzian gap `y² / (2 R_y)` with longitudinal curvature `k_x`.
     fn hertz_strips(r_y: f64, k_x: f64, step: f64, half: f64) -> Vec<Strip> {
-        let n = (2.0 * half / step).round() as usize + 1;
-        (0..n)
-            .map(|i| {
-                let s = -half + i as f64 * step;
-                Strip {
-                    s,
-                    width: step,
-                    gap: s * s / (2.0 * r_y),
-                    cos_angle: 1.0,
-                    curv_x: k_x,
-                }
-            })
-            .collect()
+        hertzian_strips(r_y, 1.0, k_x, step, half)
     }
 
     #[test]
