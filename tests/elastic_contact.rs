@@ -384,3 +384,22 @@ fn equivalent_table_against_the_exact_elastic_contact_on_run_states() {
         );
     }
 }
+
+#[test]
+fn elastic_delta_r_is_resolved_by_the_table_grid() {
+    // The model interpolates the 0.1 mm table linearly: the midpoints of a 0.05 mm table
+    // must lie on that interpolation within 2 µm over ±4 mm (the rigid table misses its
+    // centre jump by 0.2 mm there).
+    let pair = nominal_pair();
+    let settings = ElasticSettings::new(material(), WHEEL_LOAD);
+    let fine = elastic_delta_r(&elastic_row(&pair, 0.004, 5e-5, &settings));
+    let worst = (1..fine.len() - 1)
+        .step_by(2)
+        .map(|i| (fine[i] - 0.5 * (fine[i - 1] + fine[i + 1])).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 2e-6,
+        "midpoint off the 0.1 mm interpolation by {:.2} um",
+        worst * 1e6
+    );
+}
