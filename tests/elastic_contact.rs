@@ -403,3 +403,114 @@ fn elastic_delta_r_is_resolved_by_the_table_grid() {
         worst * 1e6
     );
 }
+
+/// What the equivalent ellipse leaves out on the nominal pair's loaded band: the reference
+/// FASTSIM on the equivalent ellipse (the model's description) against FASTSIM strip by
+/// strip on the patch itself (its own half-lengths and pressure), without and with each
+/// strip's own rolling radius in its longitudinal creepage. Prints the table the README
+/// quotes; `cargo test --release --test elastic_contact -- --ignored --nocapture`.
+#[test]
+#[ignore = "a measurement for the README (seconds)"]
+fn strip_wise_creep_forces_against_the_equivalent_ellipse() {
+    use railstab::contact::{fastsim, fastsim_strips, Contact, FastsimConfig, PatchStrip};
+    use railstab::geometry::elastic::{elastic_patch_strips, elastic_wheel};
+    use railstab::geometry::WheelSide;
+    let pair = nominal_pair();
+    let settings = ElasticSettings::new(material(), WHEEL_LOAD);
+    for y in [0.0, 0.0005, 0.001, 0.003] {
+        let rigid = pair.solve(y, 0.0, 0.0).unwrap();
+        let wheel = elastic_wheel(&pair, WheelSide::Left, &rigid, y, 0.0, &settings).unwrap();
+        let patches =
+            elastic_patch_strips(&pair, WheelSide::Left, &rigid, y, 0.0, &settings).unwrap();
+        let (p, strips) = (&wheel.patches()[0], &patches[0]);
+        let ellipse = Contact {
+            a: p.semi_a,
+            b: p.semi_b,
+            normal_force: p.normal_force,
+            shear_modulus: 8e10,
+            poisson: 0.3,
+            mu: 0.3,
+        };
+        let coefficients = ellipse.coefficients().unwrap();
+        let load: f64 = strips.load.iter().sum();
+        let centre = strips
+            .s
+            .iter()
+            .zip(&strips.load)
+            .map(|(s, l)| s * l)
+            .sum::<f64>()
+            / load;
+        let r_mean = p.contact.rolling_radius;
+        let strip_set = |with_radius: bool| -> Vec<PatchStrip> {
+            (0..strips.s.len())
+                .map(|k| PatchStrip {
+                    y: strips.s[k] - centre,
+                    width: strips.width[k],
+                    half_length: strips.half_length[k],
+                    load: strips.load[k] * p.normal_force / load,
+                    xi_offset: if with_radius {
+                        (r_mean - strips.rolling_radius[k]) / 0.375
+                    } else {
+                        0.0
+                    },
+                })
+                .collect()
+        };
+        let (plain, radii) = (strip_set(false), strip_set(true));
+        let r_span = strips
+            .rolling_radius
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max)
+            - strips
+                .rolling_radius
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
+        let mu_n = 0.3 * p.normal_force;
+        let mut line = format!(
+            "y {:.1} mm: band {:.1} mm, radius span {:.3} mm;",
+            y * 1e3,
+            2.0 * p.semi_b * 1e3,
+            r_span * 1e3
+        );
+        for (label, c) in [
+            (
+                "eta 1e-3",
+                Creepage {
+                    xi: 0.0,
+                    eta: 1e-3,
+                    phi: 0.0,
+                },
+            ),
+            (
+                "xi 1e-3",
+                Creepage {
+                    xi: 1e-3,
+                    eta: 0.0,
+                    phi: 0.0,
+                },
+            ),
+            (
+                "xi 0",
+                Creepage {
+                    xi: 0.0,
+                    eta: 0.0,
+                    phi: 0.0,
+                },
+            ),
+        ] {
+            let e = fastsim(&ellipse, c, &FastsimConfig::default())
+                .unwrap()
+                .forces;
+            let s = fastsim_strips(&plain, &ellipse, coefficients, c, 400);
+            let r = fastsim_strips(&radii, &ellipse, coefficients, c, 400);
+            assert!(e.fx.is_finite() && s.fx.is_finite() && r.fy.is_finite());
+            line += &format!(
+                " {label}: ellipse ({:.3}, {:.3}) strips ({:.3}, {:.3}) with radii ({:.3}, {:.3}) muN;",
+                e.fx / mu_n, e.fy / mu_n, s.fx / mu_n, s.fy / mu_n, r.fx / mu_n, r.fy / mu_n
+            );
+        }
+        eprintln!("{line}");
+    }
+}

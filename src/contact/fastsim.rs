@@ -208,10 +208,12 @@ pub fn fastsim_with_coefficients(
     let mut total = StripSums::default();
     for j in 0..strips {
         let y = -b + (j as f64 + 0.5) * dy;
+        let half = a * (1.0 - (y / b).powi(2)).sqrt();
         let strip = march_strip(
             &slopes,
-            &bound,
-            a * (1.0 - (y / b).powi(2)).sqrt(),
+            slopes.xi - slopes.phi * y,
+            &|x| bound.at(half, x),
+            half,
             y,
             config.points.max(1),
         );
@@ -224,6 +226,66 @@ pub fn fastsim_with_coefficients(
             mz: total.mz,
         },
         adhesion_fraction: (total.stick_area / (PI * a * b)).clamp(0.0, 1.0),
+    }
+}
+
+/// One strip of a non-elliptic patch for [`fastsim_strips`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PatchStrip {
+    /// Lateral position of the strip's centre line, from the patch's reference point [m].
+    pub y: f64,
+    /// Strip width [m].
+    pub width: f64,
+    /// Half-length of the strip in the rolling direction [m].
+    pub half_length: f64,
+    /// Normal force the strip carries [N] (semi-elliptic along it).
+    pub load: f64,
+    /// Extra longitudinal creepage of the strip (its rolling radius differs from the one
+    /// the patch's creepage was formed with: `(r_patch − r_strip) / r0`).
+    pub xi_offset: f64,
+}
+
+/// Reference FASTSIM on a patch given strip by strip (the elastic contact's patches): each
+/// strip marched over its own half-length under its own semi-elliptic traction bound
+/// `μ p(x)`, with its own longitudinal creepage; the flexibilities are those of the
+/// equivalent ellipse (`a`, `b` and its Kalker coefficients), as in [`fastsim`]. Forces of
+/// the rail on the wheel; `mz` about the reference point.
+pub fn fastsim_strips(
+    strips: &[PatchStrip],
+    ellipse: &Contact,
+    coefficients: CreepCoefficients,
+    creepage: Creepage<f64>,
+    points: usize,
+) -> Creep<f64> {
+    let (a, b, g) = (ellipse.a, ellipse.b, ellipse.shear_modulus);
+    let slopes = StickSlopes {
+        xi: creepage.xi * 3.0 * coefficients.c11 * g / (8.0 * a),
+        eta: creepage.eta * 3.0 * coefficients.c22 * g / (8.0 * a),
+        phi: creepage.phi * 4.0 * coefficients.c23 * g * (a * b).sqrt() / (PI * a * a),
+    };
+    let per_xi = 3.0 * coefficients.c11 * g / (8.0 * a);
+    let mut total = StripSums::default();
+    for strip in strips
+        .iter()
+        .filter(|s| s.half_length > 0.0 && s.width > 0.0)
+    {
+        let half = strip.half_length;
+        // Semi-elliptic pressure carrying the strip's load: peak 2 load / (π half width).
+        let peak = ellipse.mu * 2.0 * strip.load / (PI * half * strip.width);
+        let sums = march_strip(
+            &slopes,
+            slopes.xi + per_xi * strip.xi_offset - slopes.phi * strip.y,
+            &|x| peak * (1.0 - (x / half).powi(2)).max(0.0).sqrt(),
+            half,
+            strip.y,
+            points.max(1),
+        );
+        total.add_scaled(&sums, strip.width);
+    }
+    Creep {
+        fx: total.fx,
+        fy: total.fy,
+        mz: total.mz,
     }
 }
 
@@ -278,18 +340,19 @@ impl StripSums {
     }
 }
 
-/// Marches one strip at lateral position `y`, half-length `half`, in `points` elements:
-/// tractions at the element midpoints, rectangle rule (exact for the linear tractions of
-/// full adhesion, and no trailing-edge bias).
+/// Marches one strip at lateral position `y`, half-length `half`, in `points` elements, with
+/// longitudinal stick slope `slope_x` and traction bound `limit(x)`: tractions at the element
+/// midpoints, rectangle rule (exact for the linear tractions of full adhesion, and no
+/// trailing-edge bias).
 fn march_strip(
     slopes: &StickSlopes,
-    bound: &BoundShape,
+    slope_x: f64,
+    limit: &dyn Fn(f64) -> f64,
     half: f64,
     y: f64,
     points: usize,
 ) -> StripSums {
     let dx = 2.0 * half / points as f64;
-    let slope_x = slopes.xi - slopes.phi * y;
     let mut sums = StripSums::default();
     let (mut px, mut py, mut x_prev) = (0.0f64, 0.0f64, half);
     for i in 0..points {
@@ -297,7 +360,7 @@ fn march_strip(
         let step = x_prev - x;
         let trial_x = px - step * slope_x;
         let trial_y = py - step * (slopes.eta + slopes.phi * 0.5 * (x + x_prev));
-        let limit = bound.at(half, x);
+        let limit = limit(x);
         let magnitude = trial_x.hypot(trial_y);
         let scale = if magnitude > limit {
             limit / magnitude

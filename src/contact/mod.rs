@@ -60,7 +60,9 @@ impl std::fmt::Display for ContactModel {
     }
 }
 
-pub use fastsim::{fastsim, Contact, FastsimConfig, FastsimResult, TractionBound};
+pub use fastsim::{
+    fastsim, fastsim_strips, Contact, FastsimConfig, FastsimResult, PatchStrip, TractionBound,
+};
 pub use hertz::{hertz_shape, load_from_approach, HertzEllipse, HertzShape, Material};
 pub use kalker::{creep_coefficients, CreepCoefficients};
 pub use simplified::{creep_forces, creep_forces_batch, Patch};

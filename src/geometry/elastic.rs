@@ -269,3 +269,55 @@ pub fn elastic_wheelset(
         elastic_wheel(pair, WheelSide::Right, solution, y_rel, yaw, settings)?,
     ])
 }
+
+/// One loaded patch strip by strip (for strip-wise creep forces): per loaded strip its
+/// position along the profile surface [m], width [m], half-length [m], load [N] and rolling
+/// radius [m].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PatchStrips {
+    pub s: Vec<f64>,
+    pub width: Vec<f64>,
+    pub half_length: Vec<f64>,
+    pub load: Vec<f64>,
+    pub rolling_radius: Vec<f64>,
+}
+
+/// The loaded patches of wheel `side` at the rigid pose `solution`, strip by strip (the same
+/// solution as [`elastic_wheel`]).
+pub fn elastic_patch_strips(
+    pair: &ContactPair,
+    side: WheelSide,
+    solution: &ContactSolution,
+    y_rel: f64,
+    yaw: f64,
+    settings: &ElasticSettings,
+) -> Result<Vec<PatchStrips>, GeometryError> {
+    let sliced = strips_of(pair, side, solution, y_rel, yaw, settings.strip_width);
+    let loaded = carry_load(
+        &sliced.strips,
+        settings.wheel_load,
+        settings.material,
+        MAX_APPROACH,
+    )
+    .map_err(|_| GeometryError::NoOverlap { side, y_rel, yaw })?;
+    Ok(loaded
+        .patches
+        .iter()
+        .filter(|p| p.normal_force > 0.0)
+        .map(|p| {
+            let mut out = PatchStrips::default();
+            for (k, (&load, &half)) in p.loads.iter().zip(&p.half_length).enumerate() {
+                let i = p.first + k;
+                if let (true, Some(slice)) = (load > 0.0, &sliced.slices[i]) {
+                    let contact = pair.describe_slice(side, y_rel, yaw, solution.roll, slice);
+                    out.s.push(sliced.strips[i].s);
+                    out.width.push(sliced.strips[i].width);
+                    out.half_length.push(half);
+                    out.load.push(load);
+                    out.rolling_radius.push(contact.rolling_radius);
+                }
+            }
+            out
+        })
+        .collect())
+}
