@@ -21,7 +21,7 @@ pub struct ConicityArgs {
     #[command(flatten)]
     pub pair: PairArgs,
     /// Amplitude of the wheelset's kinematic oscillation [m]; omitted: a table 1-7 mm.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub amplitude: Option<f64>,
     /// Roll convention of the Δr function.
     #[arg(long, value_enum, default_value = "neglected")]

@@ -19,31 +19,31 @@ pub enum CreepMethod {
 #[derive(Debug, Args)]
 pub struct CreepArgs {
     /// Semi-axis of the contact ellipse in the rolling direction [m].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub a: f64,
     /// Lateral semi-axis [m].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub b: f64,
     /// Normal force [N].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub normal_force: f64,
     /// Longitudinal creepage [-].
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
     pub xi: f64,
     /// Lateral creepage [-].
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
     pub eta: f64,
     /// Spin creepage [1/m].
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
     pub spin: f64,
     /// Coulomb friction coefficient [-].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub mu: f64,
     /// Shear modulus [Pa]; default 8.0e10 = steel (E = 206 GPa, nu = 0.28 gives 80.5 GPa).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 8.0e10)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 8.0e10)]
     pub shear_modulus: f64,
     /// Poisson's ratio [-]; default 0.28 (wheel and rail steel).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.28)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.28)]
     pub poisson: f64,
     #[arg(long, value_enum, default_value_t = CreepMethod::Reference)]
     pub method: CreepMethod,

@@ -34,14 +34,20 @@ pub struct EngineArgs {
     pub backend: BackendChoice,
     /// GPU adapter: its index or part of its name as `railstab gpu-info` lists them
     /// (default: the best, discrete before integrated before software).
-    #[arg(long, value_name = "NAME|INDEX")]
+    #[arg(long, value_name = "NAME|INDEX", allow_hyphen_values = true)]
     pub adapter: Option<String>,
     /// Precision of the CPU backend's runs: f64 (the reference) or f32 (the GPU's twin,
     /// ~1.6x faster); the GPU always runs f32.
     #[arg(long, value_enum, default_value_t = Precision::F64)]
     pub precision: Precision,
     /// CPU worker threads (0 = one per core).
-    #[arg(long, default_value_t = 0, value_name = "N")]
+    #[arg(
+        long,
+        default_value_t = 0,
+        value_name = "N",
+        allow_hyphen_values = true,
+        value_parser = super::parse_count
+    )]
     pub threads: usize,
     /// Keep the rows already in the output (from an interrupted run of the same grid) and run
     /// only the missing cases; an output of another grid is an error.
@@ -49,7 +55,7 @@ pub struct EngineArgs {
     pub resume: bool,
     /// Run only shard K of N of the grid (every N-th case, K = 1..N), writing e.g.
     /// map.shard-K-of-N.csv; join the shards with `railstab merge` (Slurm job arrays).
-    #[arg(long, value_name = "K/N")]
+    #[arg(long, value_name = "K/N", allow_hyphen_values = true)]
     pub shard: Option<Shard>,
     /// Output folder (created if missing).
     #[arg(short = 'o', long = "output", value_name = "DIR", default_value = ".")]
@@ -57,11 +63,22 @@ pub struct EngineArgs {
     /// Grid cases (the `case` column of the results CSV) whose decimated series (leading
     /// and trailing wheelset, track) go to series/case-N.csv, with y_lw against distance in
     /// series/case-N.svg.
-    #[arg(long, value_name = "N,...", value_delimiter = ',')]
+    #[arg(
+        long,
+        value_name = "N,...",
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        value_parser = super::parse_count
+    )]
     pub series_case: Vec<usize>,
     /// Distance between the samples of --series-case series [m] (decimated more beyond
     /// 8192 samples).
-    #[arg(long, value_name = "M", default_value_t = 0.5)]
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.5,
+        allow_hyphen_values = true
+    )]
     pub series_spacing: f64,
     /// Run every case its full distance (by default a run stops once it has settled: at
     /// rest, or on a cycle whose envelope has not moved for 500 m; `settled_m` says where).

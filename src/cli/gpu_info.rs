@@ -8,7 +8,7 @@ use clap::Args;
 #[derive(Debug, Clone, Args)]
 pub struct GpuInfoArgs {
     /// Show which adapter `--adapter NAME|INDEX` would pick.
-    #[arg(long, value_name = "NAME|INDEX")]
+    #[arg(long, value_name = "NAME|INDEX", allow_hyphen_values = true)]
     pub adapter: Option<String>,
 }
 

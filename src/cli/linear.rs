@@ -20,10 +20,10 @@ pub struct LinearArgs {
     #[command(flatten)]
     pub track: TrackArgs,
     /// Speeds [m/s].
-    #[arg(long = "v", default_value = "5:70:1")]
+    #[arg(long = "v", default_value = "5:70:1", allow_hyphen_values = true)]
     pub speeds: String,
     /// The non-linear critical speed from a sweep, for the sub/supercritical verdict [m/s].
-    #[arg(long = "v-n")]
+    #[arg(long = "v-n", allow_hyphen_values = true)]
     pub v_n: Option<f64>,
     #[command(flatten)]
     pub setup: SetupArgs,
@@ -48,6 +48,9 @@ fn jacobian_at(
 }
 
 pub fn run(args: &LinearArgs) -> anyhow::Result<()> {
+    if let Some(v_n) = args.v_n.filter(|v| !(v.is_finite() && *v > 0.0)) {
+        return Err(InputError::parameter("--v-n", v_n, "must be a positive speed [m/s]").into());
+    }
     let sim = args.setup.simulation()?;
     let track = args.track.track()?;
     let speeds = parse_range(&args.speeds)?;

@@ -17,17 +17,17 @@ use std::io::Write;
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     /// Speeds [m/s]: `start:end:step` or a comma list.
-    #[arg(long = "v", default_value = "5:70:1")]
+    #[arg(long = "v", default_value = "5:70:1", allow_hyphen_values = true)]
     pub speeds: String,
     /// Initial lateral displacements of both wheelsets [m]: one value, a list or a range.
-    #[arg(long, default_value = "0.0045")]
+    #[arg(long, default_value = "0.0045", allow_hyphen_values = true)]
     pub y0: String,
     /// Distance of every run [m].
-    #[arg(long, default_value_t = 2000.0)]
+    #[arg(long, default_value_t = 2000.0, allow_hyphen_values = true)]
     pub distance: f64,
     /// Integration step [s], or `auto`: chosen per speed so that the fastest creep-damped
     /// mode is resolved (see the README, "time step").
-    #[arg(long, default_value = "auto")]
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     pub dt: StepSize,
     #[command(flatten)]
     pub setup: SetupArgs,
@@ -41,7 +41,8 @@ pub struct MapArgs {
     /// Curve radii [m], `inf` for straight track.
     #[arg(
         long,
-        default_value = "300,450,600,750,900,1200,2000,3000,4000,6000,10000,inf"
+        default_value = "300,450,600,750,900,1200,2000,3000,4000,6000,10000,inf",
+        allow_hyphen_values = true
     )]
     pub radii: String,
     #[command(flatten)]

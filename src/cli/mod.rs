@@ -72,6 +72,14 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// Parses a count option (`--threads`, `--yaw-count`, `--series-case`): a whole number
+/// >= 0, with a message that says so for `-1` or `2.5` (clap's own says "invalid digit").
+pub fn parse_count(text: &str) -> Result<usize, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number >= 0"))
+}
+
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Tables(args) => tables::run(&args),
@@ -87,5 +95,56 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Diagram(args) => diagram::run(&args),
         Command::Merge(args) => merge::run(&args),
         Command::GpuInfo(args) => gpu_info::run(&args),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Cli;
+    use clap::CommandFactory;
+
+    /// Options whose values are names, paths or choices, never numbers: the only options
+    /// that may refuse a value starting with `-` (so that `--plot --json` stays an error).
+    const TEXT_OPTIONS: &[&str] = &[
+        "wheel",
+        "rail",
+        "vehicle",
+        "output",
+        "plot",
+        "dir",
+        "backend",
+        "precision",
+        "method",
+        "roll",
+        "turn",
+        "inputs",
+    ];
+
+    /// Every numeric option of every command takes a value written `-0.0045` or
+    /// `-6.25e-4` (clap alone refuses both: `unexpected argument '-0'`), so that our own
+    /// range checks, not the parser, answer a negative value. A new option must be added
+    /// either way.
+    #[test]
+    fn every_numeric_option_accepts_a_leading_minus() {
+        let mut cli = Cli::command();
+        cli.build();
+        let mut checked = 0;
+        for command in cli.get_subcommands() {
+            for arg in command.get_arguments() {
+                let id = arg.get_id().as_str();
+                let takes_value = arg.get_num_args().is_some_and(|n| n.takes_values());
+                if !takes_value || TEXT_OPTIONS.contains(&id) {
+                    continue;
+                }
+                assert!(
+                    arg.is_allow_hyphen_values_set(),
+                    "`railstab {} --{}` refuses negative values",
+                    command.get_name(),
+                    arg.get_long().unwrap_or(id)
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 40, "only {checked} numeric options found");
     }
 }

@@ -16,19 +16,19 @@ pub struct PairArgs {
     #[arg(long, default_value = "uic60")]
     pub rail: String,
     /// Nominal rolling radius at the taping line [m] (HSFV1: 0.375).
-    #[arg(long, default_value_t = 0.375)]
+    #[arg(long, default_value_t = 0.375, allow_hyphen_values = true)]
     pub r0: f64,
     /// Track gauge [m], measured between the gauge points.
-    #[arg(long, default_value_t = 1.435)]
+    #[arg(long, default_value_t = 1.435, allow_hyphen_values = true)]
     pub gauge: f64,
     /// Depth of the gauge points below the rail's top-of-rail reference [m].
-    #[arg(long, default_value_t = 0.014)]
+    #[arg(long, default_value_t = 0.014, allow_hyphen_values = true)]
     pub gauge_depth: f64,
     /// Distance between the flange back faces [m].
-    #[arg(long, default_value_t = 1.360)]
+    #[arg(long, default_value_t = 1.360, allow_hyphen_values = true)]
     pub flange_back: f64,
     /// Rail inclination, as a ratio `1/40` or an angle in rad; `0` for none.
-    #[arg(long, default_value = "1/40", value_parser = parse_inclination)]
+    #[arg(long, default_value = "1/40", value_parser = parse_inclination, allow_hyphen_values = true)]
     pub inclination: f64,
 }
 

@@ -17,17 +17,17 @@ pub struct DescentArgs {
     #[command(flatten)]
     pub track: TrackArgs,
     /// Start speed [m/s].
-    #[arg(long, default_value_t = 70.0)]
+    #[arg(long, default_value_t = 70.0, allow_hyphen_values = true)]
     pub from: f64,
     /// End speed [m/s].
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
     pub to: f64,
     /// Initial lateral displacement of both wheelsets [m].
-    #[arg(long, default_value_t = 0.0045)]
+    #[arg(long, default_value_t = 0.0045, allow_hyphen_values = true)]
     pub y0: f64,
     /// Integration step [s], or `auto`: chosen for the lowest speed of the run (ramp) or per
     /// speed (continuation) so that the fastest creep-damped mode is resolved.
-    #[arg(long, default_value = "auto")]
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     pub dt: StepSize,
     #[command(flatten)]
     pub setup: SetupArgs,
@@ -39,7 +39,7 @@ pub struct RampArgs {
     #[command(flatten)]
     pub descent: DescentArgs,
     /// Speed decrease per kilometre run [(m/s)/km].
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub rate: f64,
     /// Output CSV (one row per 20 m window).
     #[arg(short, long, default_value = "ramp.csv")]
@@ -94,10 +94,10 @@ pub struct ContinuationArgs {
     #[command(flatten)]
     pub descent: DescentArgs,
     /// Speed step [m/s].
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub step: f64,
     /// Distance of every run [m].
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = 1000.0, allow_hyphen_values = true)]
     pub distance: f64,
     /// Output CSV (one row per speed).
     #[arg(short, long, default_value = "continuation.csv")]
@@ -138,6 +138,7 @@ pub fn run_continuation(cont: &ContinuationArgs) -> anyhow::Result<()> {
             dt_s: step.dt_at(v),
             initial_state: state.clone(),
         };
+        case.validate()?;
         let summary = sim.simulate(&case);
         let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
         text += &format!(

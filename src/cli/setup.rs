@@ -69,14 +69,14 @@ pub fn parse_cant(text: &str) -> Result<CantRule, String> {
 #[derive(Debug, Clone, Args)]
 pub struct TrackArgs {
     /// Curve radius [m], or `inf` for straight track.
-    #[arg(long, default_value = "inf")]
+    #[arg(long, default_value = "inf", allow_hyphen_values = true)]
     pub radius: String,
     /// Curve direction.
     #[arg(long, value_enum, default_value = "right")]
     pub turn: TurnArg,
     /// Cant: a value in m, `auto` (balanced for each speed) or `ref:SPEED`; default balanced
     /// for 43 m/s, capped at 0.16 m (one value per radius).
-    #[arg(long, value_parser = parse_cant)]
+    #[arg(long, value_parser = parse_cant, allow_hyphen_values = true)]
     pub cant: Option<CantRule>,
 }
 

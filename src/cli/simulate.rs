@@ -15,22 +15,22 @@ use std::path::PathBuf;
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// Speed [m/s].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub v: f64,
     #[command(flatten)]
     pub track: TrackArgs,
     /// Initial lateral displacement of both wheelsets from the stationary position [m].
-    #[arg(long, default_value_t = 0.0045)]
+    #[arg(long, default_value_t = 0.0045, allow_hyphen_values = true)]
     pub y0: f64,
     /// Initial yaw of both wheelsets [rad].
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub yaw0: f64,
     /// Distance to run [m].
-    #[arg(long, default_value_t = 2000.0)]
+    #[arg(long, default_value_t = 2000.0, allow_hyphen_values = true)]
     pub distance: f64,
     /// Integration step [s], or `auto`: chosen per speed so that the fastest creep-damped
     /// mode is resolved (see the README, "time step").
-    #[arg(long, default_value = "auto")]
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     pub dt: StepSize,
     /// f64 (reference) or f32 (the GPU's precision).
     #[arg(long, value_enum, default_value = "f64")]

@@ -14,16 +14,18 @@ pub struct TablesArgs {
     #[command(flatten)]
     pub pair: PairArgs,
     /// Half-range of the lateral shift y_rel [m].
-    #[arg(long, default_value_t = 0.015)]
+    #[arg(long, default_value_t = 0.015, allow_hyphen_values = true)]
     pub y_max: f64,
     /// Step of the lateral shift [m].
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, default_value_t = 1e-4, allow_hyphen_values = true)]
     pub y_step: f64,
     /// Half-range of the yaw angle [rad].
-    #[arg(long, default_value_t = 0.020)]
+    #[arg(long, default_value_t = 0.020, allow_hyphen_values = true)]
     pub yaw_max: f64,
     /// Number of yaw angles.
-    #[arg(long, default_value_t = 9)]
+    #[arg(long, default_value_t = 9, allow_hyphen_values = true,
+        value_parser = super::parse_count
+    )]
     pub yaw_count: usize,
     /// Output CSV file.
     #[arg(short, long, default_value = "tables.csv")]
@@ -34,6 +36,11 @@ pub struct TablesArgs {
 }
 
 pub fn run(args: &TablesArgs) -> anyhow::Result<()> {
+    for (flag, value) in [("--y-max", args.y_max), ("--yaw-max", args.yaw_max)] {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(InputError::parameter(flag, value, "must be finite and >= 0").into());
+        }
+    }
     let grid = TableGrid::symmetric(args.y_max, args.y_step, args.yaw_max, args.yaw_count);
     grid.validate()?;
     if args.yaw_count == 0 {

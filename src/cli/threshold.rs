@@ -19,17 +19,17 @@ pub struct ThresholdArgs {
     #[command(flatten)]
     pub track: TrackArgs,
     /// Speeds [m/s].
-    #[arg(long = "v", default_value = "40:60:1")]
+    #[arg(long = "v", default_value = "40:60:1", allow_hyphen_values = true)]
     pub speeds: String,
     /// Initial displacements [m].
-    #[arg(long, default_value = "0:0.01:0.0002")]
+    #[arg(long, default_value = "0:0.01:0.0002", allow_hyphen_values = true)]
     pub y0: String,
     /// Distance of every run [m].
-    #[arg(long, default_value_t = 2000.0)]
+    #[arg(long, default_value_t = 2000.0, allow_hyphen_values = true)]
     pub distance: f64,
     /// Integration step [s], or `auto`: chosen per speed so that the fastest creep-damped
     /// mode is resolved (see the README, "time step").
-    #[arg(long, default_value = "auto")]
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     pub dt: StepSize,
     #[command(flatten)]
     pub setup: SetupArgs,
