@@ -59,9 +59,11 @@ pub enum Command {
     Merge(merge::MergeArgs),
 }
 
-/// Runs the binary: parses arguments, dispatches, prints any error and sets the exit code
+/// Runs the binary: keeps the GPU probe quiet on a headless machine (first, while this is
+/// the only thread), parses arguments, dispatches, prints any error and sets the exit code
 /// (1 for bad input or a failed analysis; clap itself uses 2 for usage errors).
 pub fn main() -> ExitCode {
+    crate::ensemble::gpu::headless::quiet_gpu_probe_on_headless_machines();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,7 +5,8 @@
 //! (contact-table lookup), `model` (Hertz + right-hand side, [`GpuParams`]), `peaks` (the
 //! per-case peak record, [`GpuTracker`]), `run` (RK4 and the batch driver, [`GpuCase`],
 //! [`GpuState`], the decimated series of chosen cases [`GpuSeriesSample`], [`RunPipeline`]) and `probe` (test entry points). [`shaders`] assembles the
-//! stage files into modules; [`context`] opens the device ([`GpuContext`]); [`backend`] is the
+//! stage files into modules; [`context`] opens the device ([`GpuContext`]); [`headless`] keeps
+//! the probe quiet on a machine without a display session; [`backend`] is the
 //! engine's [`Backend`](crate::ensemble::Backend) ([`GpuBackend`]).
 //!
 //! Device-side structs are `#[repr(C)]` + `bytemuck::Pod`, mirrored field for field in
@@ -15,6 +16,7 @@
 
 pub mod backend;
 pub mod context;
+pub mod headless;
 pub mod model;
 pub mod peaks;
 pub mod probe;
