@@ -1,17 +1,18 @@
 //! `railstab map` (the main job) and `railstab bifurcation` (one radius): speed sweeps over
 //! radii run as one batch, `map.csv` (one row per case), `critical.csv` (v_n, v_s and flags
-//! per radius), and the pair of diagrams: max y_lw and p-t-p y_lw against speed.
+//! per radius, also printed as a table at the end), and the pair of diagrams: max y_lw and
+//! p-t-p y_lw against speed.
 
 use super::engine_args::EngineArgs;
 use super::setup::{SetupArgs, TrackArgs};
 use crate::analysis::critical::{critical_speeds, CriticalSpeeds, SweepPoint};
-use crate::ensemble::{case::format_radius, parse_range, BatchResults, Case, Summary};
+use crate::ensemble::{parse_range, BatchResults, Case, Summary};
 use crate::error::InputError;
+use crate::report::critical::{critical_csv, critical_table};
 use crate::report::{svg, Panel, Series, Style};
 use crate::simulate::StepSize;
 use crate::track::parse_radius;
 use clap::Args;
-use std::io::Write;
 
 /// Sweep options shared by `map` and `bifurcation`.
 #[derive(Debug, Args)]
@@ -94,7 +95,8 @@ fn sweep(radii: &[f64], track: &TrackArgs, args: &SweepArgs, name: &str) -> anyh
     } else {
         "bifurcation_critical.csv"
     });
-    write_critical(&per_radius, &critical_path)?;
+    std::fs::write(&critical_path, critical_csv(&per_radius))
+        .map_err(|e| InputError::io(&critical_path, e))?;
     eprintln!("wrote {}", critical_path.display());
     for (file, label, metric) in [
         ("max.svg", "max y_lw [mm]", Metric::Max),
@@ -105,6 +107,7 @@ fn sweep(radii: &[f64], track: &TrackArgs, args: &SweepArgs, name: &str) -> anyh
         svg::write(&path, &[panel], 1).map_err(|e| InputError::io(&path, e))?;
         eprintln!("wrote {}", path.display());
     }
+    print!("{}", critical_table(&per_radius));
     Ok(())
 }
 
@@ -153,26 +156,6 @@ fn evaluate(radii: &[f64], cases: &[Case], results: &BatchResults) -> Vec<(f64, 
             )
         })
         .collect()
-}
-
-fn write_critical(
-    per_radius: &[(f64, CriticalSpeeds)],
-    path: &std::path::Path,
-) -> Result<(), InputError> {
-    let mut text = String::from("radius_m,v_n_mps,v_s_mps,flags\n");
-    let opt = |v: Option<f64>| v.map(|x| format!("{x}")).unwrap_or_default();
-    for (r, c) in per_radius {
-        text += &format!(
-            "{},{},{},{}\n",
-            format_radius(*r),
-            opt(c.v_n_mps),
-            opt(c.v_s_mps),
-            c.flags.join(";")
-        );
-    }
-    std::fs::File::create(path)
-        .and_then(|mut f| f.write_all(text.as_bytes()))
-        .map_err(|e| InputError::io(path, e))
 }
 
 /// One labelled line per radius (and per y0), v_n marked for single-radius diagrams.

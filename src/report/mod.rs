@@ -1,5 +1,7 @@
-//! Output: SVG line plots (hand-written SVG, no font or system dependency) and CSV helpers.
+//! Output: SVG line plots (hand-written SVG, no font or system dependency), CSV helpers and
+//! the critical-speed table.
 
+pub mod critical;
 pub mod svg;
 pub mod tables;
 
