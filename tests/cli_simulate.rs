@@ -224,6 +224,8 @@ fn map_resumes_and_merges_shards_to_the_same_csv() {
         std::fs::read_to_string(path("cut").join("map.csv")).unwrap(),
         full
     );
+    let critical_of = |dir: &str| std::fs::read_to_string(path(dir).join("critical.csv")).unwrap();
+    assert_eq!(critical_of("cut"), critical);
     // Two shards merged.
     map(&path("sharded"), &["--shard", "1/2"]);
     map(&path("sharded"), &["--shard", "2/2"]);
@@ -242,7 +244,12 @@ fn map_resumes_and_merges_shards_to_the_same_csv() {
         "-o",
         merged.to_str().unwrap(),
     ]);
-    assert_eq!(std::fs::read_to_string(merged).unwrap(), full);
+    assert_eq!(std::fs::read_to_string(&merged).unwrap(), full);
+    // The merged file, evaluated by a resume with nothing left to run.
+    std::fs::create_dir_all(path("evaluated")).unwrap();
+    std::fs::copy(&merged, path("evaluated").join("map.csv")).unwrap();
+    map(&path("evaluated"), &["--resume"]);
+    assert_eq!(critical_of("evaluated"), critical);
 }
 
 #[test]
