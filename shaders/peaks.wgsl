@@ -1,10 +1,10 @@
 // peaks.wgsl: the online peak record of one run, the twin of `analysis::PeakTracker`
 // (src/analysis/peaks.rs) in fixed arrays: samples, the running extreme and the three
 // points of its parabola, ring buffers of the last 16 maxima and minima, tail range and
-// slopes, the first non-finite sample and the stop reason; and the settle test (at rest or
+// slopes, the whole run's range, the first non-finite sample and the stop reason; and the settle test (at rest or
 // on a steady cycle), the twin of `analysis::SettleDetector` (src/analysis/settle.rs). The
-// host starts every record (tail start; tail and window ranges at -/+ f32::MAX standing for
-// -/+ infinity) and classifies it on the CPU.
+// host starts every record (tail start; tail, run and window ranges at -/+ f32::MAX
+// standing for -/+ infinity) and classifies it on the CPU.
 // Host wrapper: src/ensemble/gpu/peaks.rs (`GpuTracker`, `GpuSettle`, the same layout).
 
 const PEAK_CAPACITY: u32 = 16u;
@@ -70,6 +70,8 @@ struct Tracker {
     first_peak_is_max: u32,
     tail_max: f32,
     tail_min: f32,
+    run_max: f32,
+    run_min: f32,
     tail_first_slope: f32,
     last_slope: f32,
     last_distance: f32,
@@ -168,15 +170,18 @@ fn tracker_follow_extreme(tr: ptr<function, Tracker>, d: f32, y: f32, min_swing:
     }
 }
 
-// Adds one sample (`PeakTracker::push`).
+// Adds one sample (`PeakTracker::push`); the record ends at the first non-finite one.
 fn tracker_push(tr: ptr<function, Tracker>, d: f32, y: f32, min_swing: f32) {
-    if (!(is_finite_f32(y) && is_finite_f32(d))) {
-        if ((*tr).non_finite == 0u) {
-            (*tr).non_finite = 1u;
-            (*tr).non_finite_at = d;
-        }
+    if ((*tr).non_finite != 0u) {
         return;
     }
+    if (!(is_finite_f32(y) && is_finite_f32(d))) {
+        (*tr).non_finite = 1u;
+        (*tr).non_finite_at = d;
+        return;
+    }
+    (*tr).run_max = max((*tr).run_max, y);
+    (*tr).run_min = min((*tr).run_min, y);
     let in_tail = d >= (*tr).tail_start;
     if ((*tr).samples == 0u) {
         (*tr).extreme_d = d;

@@ -192,7 +192,8 @@ impl Tolerances {
     }
 }
 
-/// The class of a run and its metrics over the settled tail (all finite; `None` where a
+/// The class of a run and its metrics over the settled tail — for an unbounded run, max and
+/// min over the whole run up to its stop, p-t-p their difference (all finite; `None` where a
 /// quantity does not exist, e.g. the frequency of a stationary run).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Classification {
@@ -406,7 +407,10 @@ fn wavelength(window: &Window) -> Option<f64> {
     (gaps > 0).then(|| sum / gaps as f64).filter(|w| *w > 0.0)
 }
 
-/// Assembles the reported numbers for `class`.
+/// Assembles the reported numbers for `class`: an unbounded run's max and min are the
+/// extremes of every sample from the start up to its stop, its p-t-p their difference (the
+/// same record on every backend; its tail, if any, may not have begun); a stationary run's
+/// are its last value (p-t-p 0); any other run's those of its settled tail.
 fn metrics<R: Real>(
     record: &PeakTracker<R>,
     window: &Window,
@@ -417,7 +421,11 @@ fn metrics<R: Real>(
 ) -> Classification {
     let y_last = record.last_y_m.as_f64();
     let at_rest = class == RunClass::Stationary || record.tail_samples == 0;
-    let (y_max, y_min, ptp) = if at_rest {
+    let reached = record.samples > 0 && class == RunClass::Unbounded;
+    let (y_max, y_min, ptp) = if reached {
+        let (hi, lo) = (record.run_max_m.as_f64(), record.run_min_m.as_f64());
+        (hi, lo, hi - lo)
+    } else if at_rest {
         (y_last, y_last, 0.0)
     } else {
         let (hi, lo) = (record.tail_max_m.as_f64(), record.tail_min_m.as_f64());

@@ -106,6 +106,10 @@ pub struct PeakTracker<R: Real = f64> {
     /// Largest and smallest y in the tail (samples and interpolated peaks).
     pub tail_max_m: R,
     pub tail_min_m: R,
+    /// Largest and smallest y of every finite sample since the start (kept through tail
+    /// restarts): the extremes an unbounded run reached up to its stop.
+    pub run_max_m: R,
+    pub run_min_m: R,
     /// dy/ds of the first and of the latest step in the tail.
     pub tail_first_slope: R,
     pub last_slope: R,
@@ -143,6 +147,8 @@ impl<R: Real> PeakTracker<R> {
             first_peak_is_max: false,
             tail_max_m: R::neg_infinity(),
             tail_min_m: R::infinity(),
+            run_max_m: R::neg_infinity(),
+            run_min_m: R::infinity(),
             tail_first_slope: R::zero(),
             last_slope: R::zero(),
             last_distance_m: R::zero(),
@@ -153,12 +159,18 @@ impl<R: Real> PeakTracker<R> {
     }
 
     /// Adds one sample; distances must increase. A non-finite sample is not recorded but
-    /// remembered (the classifier reports the run as unbounded there).
+    /// remembered (the classifier reports the run as unbounded there), and the record ends
+    /// there: later samples are ignored.
     pub fn push(&mut self, distance_m: R, y_m: R) {
+        if self.non_finite_at_m.is_some() {
+            return;
+        }
         if !(y_m.is_finite() && distance_m.is_finite()) {
             self.non_finite_at_m.get_or_insert(distance_m);
             return;
         }
+        self.run_max_m = self.run_max_m.max(y_m);
+        self.run_min_m = self.run_min_m.min(y_m);
         let in_tail = distance_m >= self.tail_start_m;
         if self.samples == 0 {
             self.extreme = (distance_m, y_m);

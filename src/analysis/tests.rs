@@ -210,6 +210,32 @@ fn non_finite_sample_makes_the_run_unbounded_without_poisoning_metrics() {
     for v in [c.y_max_m, c.y_min_m, c.y_absmax_m, c.ptp_m, c.y_last_m] {
         assert!(v.is_finite());
     }
+    // The record ends at the NaN: the 1 m sample after it is not an extreme reached.
+    assert!(
+        (c.y_max_m - 4e-3).abs() < 1e-9 && (c.y_min_m + 4e-3).abs() < 1e-9,
+        "{c:?}"
+    );
+    assert_eq!(c.y_last_m, record.last_y_m);
+}
+
+/// A run stopped before its tail began reports the extremes of every sample up to the stop
+/// (not its last sample as max = min), p-t-p their difference; the same with a tail.
+#[test]
+fn unbounded_run_reports_the_extremes_reached_up_to_the_stop() {
+    let growing = |s: f64| 1e-3 * (s / 50.0).exp() * phase(s).sin() + 2e-4;
+    let samples: Vec<f64> = (0..=2000).map(|i| growing(i as f64 * DS_M)).collect();
+    let hi = samples.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let lo = samples.iter().copied().fold(f64::INFINITY, f64::min);
+    for tail_start in [1200.0, 150.0] {
+        let mut record = record_of(growing, 200.0, tail_start);
+        record.mark_unbounded(UnboundedReason::TableRangeExceeded, 200.0);
+        let c = classify(&record, &Tolerances::default(), SPEED_MPS);
+        assert_eq!(c.class, RunClass::Unbounded);
+        assert_eq!((c.y_max_m, c.y_min_m), (hi, lo), "tail from {tail_start}");
+        assert_eq!(c.ptp_m, hi - lo);
+        assert_eq!(c.y_absmax_m, hi.abs().max(lo.abs()));
+        assert!(hi > 30e-3 && lo < -30e-3, "{hi} {lo}");
+    }
 }
 
 #[test]

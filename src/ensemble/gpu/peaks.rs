@@ -116,6 +116,8 @@ pub struct GpuTracker {
     pub first_peak_is_max: u32,
     pub tail_max: f32,
     pub tail_min: f32,
+    pub run_max: f32,
+    pub run_min: f32,
     pub tail_first_slope: f32,
     pub last_slope: f32,
     pub last_distance: f32,
@@ -126,7 +128,7 @@ pub struct GpuTracker {
     pub unbounded_at: f32,
     pub settle: GpuSettle,
 }
-const _: () = assert!(std::mem::size_of::<GpuTracker>() == 101 * 4);
+const _: () = assert!(std::mem::size_of::<GpuTracker>() == 103 * 4);
 
 /// Stop reasons as run.wgsl numbers them (0: none).
 pub fn reason_of(code: u32) -> Option<UnboundedReason> {
@@ -140,7 +142,7 @@ pub fn reason_of(code: u32) -> Option<UnboundedReason> {
 }
 
 impl GpuTracker {
-    /// An empty record whose tail starts at `tail_start_m` (the tail and settle-window
+    /// An empty record whose tail starts at `tail_start_m` (the tail, run and settle-window
     /// ranges start at -/+ `f32::MAX`, standing for -/+ infinity: the shader never sees an
     /// infinity).
     pub fn empty(tail_start_m: f32) -> GpuTracker {
@@ -148,6 +150,8 @@ impl GpuTracker {
             tail_start: tail_start_m,
             tail_max: -f32::MAX,
             tail_min: f32::MAX,
+            run_max: -f32::MAX,
+            run_min: f32::MAX,
             settle: GpuSettle {
                 window_min: f32::MAX,
                 window_max: -f32::MAX,
@@ -175,6 +179,8 @@ impl GpuTracker {
         t.first_peak_is_max = self.first_peak_is_max != 0;
         t.tail_max_m = infinite(self.tail_max);
         t.tail_min_m = infinite(self.tail_min);
+        t.run_max_m = infinite(self.run_max);
+        t.run_min_m = infinite(self.run_min);
         t.tail_first_slope = self.tail_first_slope;
         t.last_slope = self.last_slope;
         t.last_distance_m = self.last_distance;

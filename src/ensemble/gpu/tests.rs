@@ -173,6 +173,11 @@ fn wgsl_record_matches_rust_record_on_every_early_stop_path() {
             g_tracker.tail_start_m, tracker.tail_start_m,
             "{name}: tail start"
         );
+        assert_eq!(
+            (g_tracker.run_max_m, g_tracker.run_min_m),
+            (tracker.run_max_m, tracker.run_min_m),
+            "{name}: the run's extremes"
+        );
         let tol = Tolerances::default();
         assert_eq!(
             classify_run(&g_tracker, &g_settle, &tol, 20.0),
@@ -274,7 +279,8 @@ mod batch {
     use crate::simulate::{Precision, StepSize};
     use crate::track::{CantRule, Turn};
 
-    fn case(radius_m: f64, v_mps: f64, y0_m: f64, distance_m: f64) -> Case {
+    /// One case on HSFV1, left curve (or straight), cant balanced for 43 m/s, auto dt.
+    pub(super) fn case(radius_m: f64, v_mps: f64, y0_m: f64, distance_m: f64) -> Case {
         Case {
             v_mps,
             radius_m,
@@ -778,3 +784,5 @@ mod series {
         }
     }
 }
+
+mod extremes;
