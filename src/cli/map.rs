@@ -6,10 +6,12 @@
 use super::engine_args::EngineArgs;
 use super::setup::{SetupArgs, TrackArgs};
 use crate::analysis::critical::{critical_speeds, CriticalSpeeds, SweepPoint};
+use crate::analysis::RunClass;
 use crate::ensemble::{parse_range, BatchResults, Case, Summary};
 use crate::error::InputError;
+use crate::report::bifurcation::{sweep_panel, Branch, SweepValue};
 use crate::report::critical::{critical_csv, critical_table};
-use crate::report::{svg, Panel, Series, Style};
+use crate::report::{svg, Panel};
 use crate::simulate::StepSize;
 use crate::track::parse_radius;
 use clap::Args;
@@ -103,7 +105,7 @@ fn sweep(radii: &[f64], track: &TrackArgs, args: &SweepArgs, name: &str) -> anyh
         ("ptp.svg", "p-t-p y_lw [mm]", Metric::Ptp),
     ] {
         let path = args.engine.output.join(format!("{name}_{file}"));
-        let panel = diagram(radii, &cases, &results, label, metric, &per_radius);
+        let panel = diagram(&cases, &results, label, metric, &per_radius);
         svg::write(&path, &[panel], 1).map_err(|e| InputError::io(&path, e))?;
         eprintln!("wrote {}", path.display());
     }
@@ -158,33 +160,38 @@ fn evaluate(radii: &[f64], cases: &[Case], results: &BatchResults) -> Vec<(f64, 
         .collect()
 }
 
-/// One labelled line per radius (and per y0), v_n marked for single-radius diagrams.
+/// The diagram of `metric` (see [`crate::report::bifurcation`]): one branch per radius, and
+/// for a single radius v_n and v_s as vertical lines too.
 fn diagram(
-    radii: &[f64],
     cases: &[Case],
     results: &BatchResults,
     label: &str,
     metric: Metric,
     per_radius: &[(f64, CriticalSpeeds)],
 ) -> Panel {
-    let mut panel = Panel::new(format!("{label} against speed"), "v [m/s]", label);
-    for &r in radii {
-        let points: Vec<(f64, f64)> = runs_of(r, cases, results)
-            .map(|(c, s)| {
-                let value = match metric {
-                    Metric::Max => s.y_max_m,
-                    Metric::Ptp => s.ptp_m,
-                };
-                (c.v_mps, value.map_or(f64::NAN, |v| v * 1e3))
-            })
-            .collect();
-        let name = if r.is_infinite() {
-            "straight".to_string()
-        } else {
-            format!("R {r} m")
-        };
-        panel.series.push(Series::new(name, points, Style::Line));
-    }
+    let branches: Vec<Branch> = per_radius
+        .iter()
+        .map(|(r, critical)| Branch {
+            label: if r.is_infinite() {
+                "straight".to_string()
+            } else {
+                format!("R {r} m")
+            },
+            points: runs_of(*r, cases, results)
+                .map(|(c, s)| SweepValue {
+                    v_mps: c.v_mps,
+                    value: match metric {
+                        Metric::Max => s.y_max_m,
+                        Metric::Ptp => s.ptp_m,
+                    }
+                    .map(|v| v * 1e3),
+                    unbounded: s.class() == Some(RunClass::Unbounded),
+                })
+                .collect(),
+            critical,
+        })
+        .collect();
+    let mut panel = sweep_panel(&format!("{label} against speed"), label, &branches);
     if let [(_, c)] = per_radius {
         for (v, text) in [(c.v_n_mps, "v_n"), (c.v_s_mps, "v_s")] {
             if let Some(v) = v {

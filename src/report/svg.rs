@@ -1,6 +1,7 @@
 //! Minimal SVG line plots: panels with axes, 1-2-5 ticks, labels with units, several series
-//! (solid, dashed or markers), optional vertical marker lines, and a legend. Non-finite points
-//! break a line instead of corrupting it.
+//! (solid, dashed, dots or symbols), companion series drawn in another series' colour
+//! (e.g. the end point of a branch), optional vertical marker lines, and a legend with a key
+//! to the symbols. Non-finite points break a line instead of corrupting it.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -11,6 +12,21 @@ pub enum Style {
     Line,
     Dashed,
     Markers,
+    /// Unjoined points drawn as a symbol.
+    Symbols(Symbol),
+}
+
+/// A point symbol.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Symbol {
+    /// A filled square outlined in black.
+    Square,
+    /// A filled diamond.
+    Diamond,
+    /// A cross (×).
+    Cross,
+    /// An open circle.
+    Ring,
 }
 
 /// One named data series.
@@ -19,6 +35,9 @@ pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
     pub style: Style,
+    /// Drawn in the colour of the panel's series with this index and left out of the
+    /// legend (the panel's key explains its symbol).
+    pub companion_of: Option<usize>,
 }
 
 impl Series {
@@ -27,6 +46,15 @@ impl Series {
             label: label.into(),
             points,
             style,
+            companion_of: None,
+        }
+    }
+
+    /// Points of series `of` drawn as `symbol` in its colour, without a legend entry.
+    pub fn companion(of: usize, symbol: Symbol, points: Vec<(f64, f64)>) -> Series {
+        Series {
+            companion_of: Some(of),
+            ..Series::new(String::new(), points, Style::Symbols(symbol))
         }
     }
 }
@@ -40,6 +68,8 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Vertical marker lines `(x, label)`, e.g. critical speeds.
     pub markers: Vec<(f64, String)>,
+    /// The legend's key to the symbols of companion series, drawn in grey below it.
+    pub key: Vec<(Symbol, String)>,
 }
 
 impl Panel {
@@ -219,24 +249,37 @@ fn render_panel(out: &mut String, panel: &Panel, ox: f64, oy: f64) {
         y0 + ph / 2.0,
         escape(&panel.y_label)
     );
+    let lx = x0 + pw + 10.0;
+    let mut row = 0.0;
     for (k, series) in panel.series.iter().enumerate() {
-        let colour = COLOURS[k % COLOURS.len()];
+        let colour = COLOURS[series.companion_of.unwrap_or(k) % COLOURS.len()];
         draw_series(out, series, colour, &sx, &sy);
-        let ly = y0 + 10.0 + 16.0 * k as f64;
-        let lx = x0 + pw + 10.0;
-        let dash = if series.style == Style::Dashed {
-            r#" stroke-dasharray="6,4""#
+        if series.companion_of.is_some() {
+            continue;
+        }
+        let ly = y0 + 10.0 + 16.0 * row;
+        row += 1.0;
+        if let Style::Symbols(symbol) = series.style {
+            draw_symbol(out, symbol, lx + 10.0, ly, colour);
         } else {
-            ""
-        };
-        let _ = writeln!(
-            out,
-            r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{colour}" stroke-width="2"{dash}/><text x="{}" y="{}">{}</text>"#,
-            lx + 20.0,
-            lx + 25.0,
-            ly + 4.0,
-            escape(&series.label)
-        );
+            let dash = if series.style == Style::Dashed {
+                r#" stroke-dasharray="6,4""#
+            } else {
+                ""
+            };
+            let _ = writeln!(
+                out,
+                r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{colour}" stroke-width="2"{dash}/>"#,
+                lx + 20.0,
+            );
+        }
+        legend_text(out, lx + 25.0, ly, &series.label);
+    }
+    for (symbol, text) in &panel.key {
+        let ly = y0 + 16.0 + 16.0 * row;
+        row += 1.0;
+        draw_symbol(out, *symbol, lx + 10.0, ly, "#777");
+        legend_text(out, lx + 25.0, ly, text);
     }
     for (x, label) in &panel.markers {
         if x.is_finite() {
@@ -253,6 +296,59 @@ fn render_panel(out: &mut String, panel: &Panel, ox: f64, oy: f64) {
     }
 }
 
+fn legend_text(out: &mut String, x: f64, y: f64, text: &str) {
+    let _ = writeln!(
+        out,
+        r#"<text x="{x}" y="{}">{}</text>"#,
+        y + 4.0,
+        escape(text)
+    );
+}
+
+/// One `symbol` centred on `(x, y)` (pixels).
+fn draw_symbol(out: &mut String, symbol: Symbol, x: f64, y: f64, colour: &str) {
+    let r = 4.0;
+    let _ = match symbol {
+        Symbol::Square => writeln!(
+            out,
+            r##"<rect class="square" x="{:.2}" y="{:.2}" width="{}" height="{}" fill="{colour}" stroke="#000"/>"##,
+            x - r,
+            y - r,
+            2.0 * r,
+            2.0 * r
+        ),
+        Symbol::Diamond => writeln!(
+            out,
+            r#"<polygon class="diamond" points="{:.2},{:.2} {:.2},{:.2} {:.2},{:.2} {:.2},{:.2}" fill="{colour}"/>"#,
+            x,
+            y - 1.4 * r,
+            x + r,
+            y,
+            x,
+            y + 1.4 * r,
+            x - r,
+            y
+        ),
+        Symbol::Cross => writeln!(
+            out,
+            r#"<path class="cross" d="M{:.2},{:.2}L{:.2},{:.2}M{:.2},{:.2}L{:.2},{:.2}" stroke="{colour}" stroke-width="1.5"/>"#,
+            x - r,
+            y - r,
+            x + r,
+            y + r,
+            x - r,
+            y + r,
+            x + r,
+            y - r
+        ),
+        Symbol::Ring => writeln!(
+            out,
+            r#"<circle class="ring" cx="{x:.2}" cy="{y:.2}" r="{}" fill="none" stroke="{colour}"/>"#,
+            r - 0.5
+        ),
+    };
+}
+
 fn draw_series(
     out: &mut String,
     series: &Series,
@@ -260,6 +356,14 @@ fn draw_series(
     sx: &impl Fn(f64) -> f64,
     sy: &impl Fn(f64) -> f64,
 ) {
+    if let Style::Symbols(symbol) = series.style {
+        for &(x, y) in &series.points {
+            if x.is_finite() && y.is_finite() {
+                draw_symbol(out, symbol, sx(x), sy(y), colour);
+            }
+        }
+        return;
+    }
     if series.style == Style::Markers {
         for &(x, y) in &series.points {
             if x.is_finite() && y.is_finite() {
@@ -327,6 +431,43 @@ mod tests {
         );
         assert!(svg.contains("t &lt;1&gt;"));
         assert!(!svg.contains("NaN"));
+    }
+
+    /// A companion takes its series' colour and no legend row; the key lists its symbol.
+    #[test]
+    fn companions_share_a_colour_and_the_key_explains_their_symbols() {
+        let mut panel = Panel::new("t", "x", "y")
+            .with(Series::new(
+                "first",
+                vec![(0.0, 0.0), (1.0, 1.0)],
+                Style::Line,
+            ))
+            .with(Series::new(
+                "second",
+                vec![(0.0, 1.0), (1.0, 0.0)],
+                Style::Line,
+            ))
+            .with(Series::companion(1, Symbol::Cross, vec![(2.0, 3.0)]))
+            .with(Series::companion(0, Symbol::Square, vec![(1.0, 1.0)]))
+            .with(Series::companion(1, Symbol::Diamond, vec![(0.5, 0.5)]));
+        panel.key.push((Symbol::Cross, "unbounded".into()));
+        let svg = render(&[panel], 1);
+        let (first, second) = (COLOURS[0], COLOURS[1]);
+        let cross = svg
+            .lines()
+            .find(|l| l.contains(r#"class="cross""#))
+            .unwrap();
+        assert!(cross.contains(second), "{cross}");
+        let square = svg
+            .lines()
+            .find(|l| l.contains(r#"class="square""#))
+            .unwrap();
+        assert!(square.contains(first), "{square}");
+        assert_eq!(svg.matches(r#"class="diamond""#).count(), 1);
+        // Two legend rows (lines) and one key row (a grey cross), nothing for companions.
+        assert_eq!(svg.matches(r#"stroke-width="2""#).count(), 2);
+        assert_eq!(svg.matches(r##"class="cross" d=""##).count(), 2);
+        assert!(svg.contains(">unbounded</text>") && svg.contains("#777"));
     }
 
     #[test]
