@@ -366,7 +366,9 @@ pub fn finalize(path: &Path) -> Result<(), InputError> {
     write_rows(path, &file.rows)
 }
 
-/// Writes a header and `rows` (in the order given) to `path`, atomically.
+/// Writes a header and `rows` (in the order given) to `path`, atomically: into a temporary
+/// file beside it, synced to disk, then renamed over it. A process killed on the way leaves
+/// `path` as it was (and a stale temporary file, which the next rewrite replaces).
 pub(super) fn write_rows(path: &Path, rows: &[RowText]) -> Result<(), InputError> {
     let mut text = header_line();
     for row in rows {
@@ -374,7 +376,11 @@ pub(super) fn write_rows(path: &Path, rows: &[RowText]) -> Result<(), InputError
         text.push('\n');
     }
     let tmp = temporary_path(path);
-    std::fs::write(&tmp, text).map_err(|e| InputError::io(&tmp, e))?;
+    let written = std::fs::File::create(&tmp).and_then(|mut file| {
+        std::io::Write::write_all(&mut file, text.as_bytes())?;
+        file.sync_all()
+    });
+    written.map_err(|e| InputError::io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| InputError::io(path, e))
 }
 
@@ -385,4 +391,45 @@ fn temporary_path(path: &Path) -> std::path::PathBuf {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     path.with_file_name(format!(".{name}.tmp"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rows_of(text: &str) -> Vec<RowText> {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("in.csv");
+        std::fs::write(&path, text).unwrap();
+        ResultsFile::read(&path, Tail::Strict).unwrap().rows
+    }
+
+    /// The rewrite goes through the temporary file: where that cannot be written the file
+    /// keeps every byte it had; where it can, it is renamed over the file and gone.
+    #[test]
+    fn rewrite_replaces_the_file_only_once_the_new_one_is_complete() {
+        let cols = COLUMNS.len();
+        let row = |i: usize| {
+            let mut fields = vec![i.to_string()];
+            fields.extend((1..cols).map(|_| String::new()));
+            csv_line(fields)
+        };
+        let old = format!("{}{}{}", header_line(), row(1), row(0));
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("map.csv");
+        std::fs::write(&path, &old).unwrap();
+        let mut rows = rows_of(&old);
+        rows.sort_by_key(|r| r.index);
+        let blocked = temporary_path(&path);
+        std::fs::create_dir(&blocked).unwrap();
+        let err = write_rows(&path, &rows).unwrap_err().to_string();
+        assert!(err.contains(".map.csv.tmp"), "{err}");
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), old);
+        std::fs::remove_dir(&blocked).unwrap();
+        std::fs::write(&blocked, "a stale half-written rewrite").unwrap();
+        write_rows(&path, &rows).unwrap();
+        let sorted = format!("{}{}{}", header_line(), row(0), row(1));
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), sorted);
+        assert!(!blocked.exists());
+    }
 }
