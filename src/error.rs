@@ -18,13 +18,10 @@ pub enum InputError {
     /// A problem with a file as a whole (too few points, no data, ...).
     #[error("{file}: {reason}")]
     File { file: String, reason: String },
-    /// A file that could not be read at all.
-    #[error("cannot read {file}: {source}")]
-    Io {
-        file: String,
-        #[source]
-        source: std::io::Error,
-    },
+    /// A file that could not be read at all. The I/O error is part of the message, not a
+    /// `source` (an error chain printed with `{:#}` would say it twice).
+    #[error("cannot read {file}: {error}")]
+    Io { file: String, error: std::io::Error },
     /// A parameter given on the command line or in code, not tied to a file.
     #[error("invalid {field} = {value}: {reason}")]
     Parameter {
@@ -64,7 +61,7 @@ impl InputError {
     pub fn io(path: &Path, source: std::io::Error) -> Self {
         InputError::Io {
             file: path.display().to_string(),
-            source,
+            error: source,
         }
     }
 

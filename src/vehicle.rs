@@ -165,8 +165,10 @@ impl Vehicle {
 
     /// Reads and validates a vehicle file.
     pub fn from_file(path: &Path) -> Result<Vehicle, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|err| InputError::io(path, err))?;
-        Vehicle::from_toml_str(&text, &path.display().to_string())
+        let bytes = std::fs::read(path).map_err(|err| InputError::io(path, err))?;
+        let name = path.display().to_string();
+        let text = crate::profile::decode_utf8(&name, bytes)?;
+        Vehicle::from_toml_str(&text, &name)
     }
 
     /// Parses and validates vehicle TOML `text`; `file_name` is used in error messages.

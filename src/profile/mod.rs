@@ -25,6 +25,7 @@ pub mod uic60;
 pub mod validate;
 
 pub use builtin::{builtin, builtin_names, resolve};
+pub(crate) use read::decode_utf8;
 pub use read::{parse_str, read_file, Format, RawPoint};
 pub use smooth::{smooth, smoothed_profile};
 pub use spline::{Spline, SplinePoint};

@@ -83,7 +83,7 @@ pub fn parse_str(
 }
 
 /// The file's bytes as text, or an error naming the line of the first invalid byte.
-fn decode_utf8(source: &str, bytes: Vec<u8>) -> Result<String, InputError> {
+pub(crate) fn decode_utf8(source: &str, bytes: Vec<u8>) -> Result<String, InputError> {
     String::from_utf8(bytes).map_err(|e| {
         let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = 1 + valid.iter().filter(|&&b| b == b'\n').count();
