@@ -38,25 +38,17 @@ fn assert_table_matches_csv(stdout: &str, csv: &str) {
 fn map_and_bifurcation_print_the_critical_speeds() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().to_str().unwrap();
-    let tiny = [
-        "--v",
-        "20,40",
-        "--distance",
-        "40",
-        "--backend",
-        "cpu",
-        "-o",
-        out,
-    ];
+    let mut tiny = common::TINY_SWEEP.to_vec();
+    tiny.extend(["-o", out]);
     let mut map = vec!["map", "--radii", "600,inf"];
-    map.extend(tiny);
+    map.extend(&tiny);
     let printed = ok(&map);
     let stdout = String::from_utf8(printed.stdout).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("critical.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3, "{csv}");
     assert_table_matches_csv(&stdout, &csv);
     let mut bifurcation = vec!["bifurcation", "--radius", "600"];
-    bifurcation.extend(tiny);
+    bifurcation.extend(&tiny);
     let printed = ok(&bifurcation);
     let stdout = String::from_utf8(printed.stdout).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("bifurcation_critical.csv")).unwrap();

@@ -5,6 +5,7 @@
 
 mod common;
 use common::{ok, railstab};
+use std::path::Path;
 
 /// Runs `args`, expects our own error (exit status 1) whose message contains every `part`.
 fn refused(args: &[&str], parts: &[&str]) {
@@ -15,6 +16,32 @@ fn refused(args: &[&str], parts: &[&str]) {
     for part in parts {
         assert!(err.contains(part), "{args:?}: `{part}` missing in {err}");
     }
+}
+
+/// Runs `args`, expects a usage error (exit status 2) whose message contains every `part`:
+/// a value parser's own message inside clap's frame, which names the option.
+fn parser_refused(args: &[&str], parts: &[&str]) {
+    let out = railstab(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "railstab {args:?}: {err}");
+    for part in parts {
+        assert!(err.contains(part), "{args:?}: `{part}` missing in {err}");
+    }
+}
+
+/// Runs batch command `args` for 5 m per case on the CPU into `dir`; the file `file` it wrote.
+fn quick_batch(args: &[&str], dir: &Path, file: &str) -> String {
+    let mut all = args.to_vec();
+    all.extend([
+        "--distance",
+        "5",
+        "--backend",
+        "cpu",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    ok(&all);
+    std::fs::read_to_string(dir.join(file)).unwrap()
 }
 
 fn json(args: &[&str]) -> serde_json::Value {
@@ -51,12 +78,9 @@ fn simulate_takes_negative_disturbances_and_refuses_a_negative_radius() {
         &["simulate", "--v", "40", "--distance", "-2e-3"],
         &["-0.002"],
     );
-    // A value parser's own message (exit 2 is clap's frame around it, naming the flag).
-    let out = railstab(&["simulate", "--v", "40", "--dt", "-1e-4"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("--dt") && err.contains("expected a step in"),
-        "{err}"
+    parser_refused(
+        &["simulate", "--v", "40", "--dt", "-1e-4"],
+        &["--dt", "expected a step in"],
     );
 }
 
@@ -102,9 +126,10 @@ fn tables_and_conicity_give_range_messages() {
     refused(&["tables", "--yaw-max", "-0.01"], &["--yaw-max = -0.01"]);
     refused(&["tables", "--y-step", "-1e-4"], &["y step = -0.0001"]);
     refused(&["tables", "--gauge", "-1.435"], &["gauge = -1.435"]);
-    let out = railstab(&["tables", "--yaw-count", "-3"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("`-3` is not a whole number >= 0"), "{err}");
+    parser_refused(
+        &["tables", "--yaw-count", "-3"],
+        &["--yaw-count", "`-3` is not a whole number >= 0"],
+    );
     refused(
         &["conicity", "--amplitude", "-0.003"],
         &["--amplitude = -0.003"],
@@ -115,29 +140,18 @@ fn tables_and_conicity_give_range_messages() {
 fn map_and_bifurcation_take_a_negative_y0_and_refuse_negative_radii_and_speeds() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().to_str().unwrap();
-    let tiny = [
-        "--v",
-        "30",
-        "--distance",
-        "5",
-        "--backend",
-        "cpu",
-        "-o",
-        out,
-    ];
-    let mut args = vec!["map", "--radii", "inf", "--y0", "-0.0045"];
-    args.extend(tiny);
-    ok(&args);
-    let csv = std::fs::read_to_string(dir.path().join("map.csv")).unwrap();
+    let map = ["map", "--radii", "inf", "--v", "30", "--y0", "-0.0045"];
+    let csv = quick_batch(&map, dir.path(), "map.csv");
     assert!(csv.contains(",-0.0045"), "{csv}");
     refused(
         &["map", "--radii", "600,-600", "-o", out],
         &["radius_m = -600"],
     );
     refused(&["map", "--v", "-30:10:5", "-o", out], &["v_mps = -30"]);
-    let out_threads = railstab(&["map", "--threads", "-1", "-o", out]);
-    let err = String::from_utf8_lossy(&out_threads.stderr);
-    assert!(err.contains("`-1` is not a whole number >= 0"), "{err}");
+    parser_refused(
+        &["map", "--threads", "-1", "-o", out],
+        &["--threads", "`-1` is not a whole number >= 0"],
+    );
     refused(
         &["bifurcation", "--radius", "-600", "-o", out],
         &["radius_m = -600"],
@@ -148,20 +162,8 @@ fn map_and_bifurcation_take_a_negative_y0_and_refuse_negative_radii_and_speeds()
 fn threshold_takes_a_range_of_negative_y0() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().to_str().unwrap();
-    ok(&[
-        "threshold",
-        "--v",
-        "40",
-        "--y0",
-        "-0.001:0.001:0.001",
-        "--distance",
-        "5",
-        "--backend",
-        "cpu",
-        "-o",
-        out,
-    ]);
-    let runs = std::fs::read_to_string(dir.path().join("threshold_runs.csv")).unwrap();
+    let threshold = ["threshold", "--v", "40", "--y0", "-0.001:0.001:0.001"];
+    let runs = quick_batch(&threshold, dir.path(), "threshold_runs.csv");
     assert!(runs.contains(",-0.001"), "{runs}");
     refused(
         &["threshold", "--distance", "-5", "-o", out],

@@ -183,19 +183,9 @@ fn map_resumes_and_merges_shards_to_the_same_csv() {
     let dir = tempfile::tempdir().unwrap();
     let path = |name: &str| dir.path().join(name);
     let map = |out: &std::path::Path, extra: &[&str]| {
-        let mut args = vec![
-            "map",
-            "--radii",
-            "600,inf",
-            "--v",
-            "20,40",
-            "--distance",
-            "40",
-            "--backend",
-            "cpu",
-            "-o",
-        ];
-        args.push(out.to_str().unwrap());
+        let mut args = vec!["map", "--radii", "600,inf"];
+        args.extend(common::TINY_SWEEP);
+        args.extend(["-o", out.to_str().unwrap()]);
         args.extend_from_slice(extra);
         let out = railstab(&args);
         assert!(

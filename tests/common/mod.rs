@@ -4,6 +4,10 @@
 use railstab::profile::{Profile, ProfileKind};
 use std::process::{Command, Output};
 
+/// A sweep of two speeds, 40 m each, on the CPU: the grid options of a quick `map` or
+/// `bifurcation` (radii, `-o` and the rest to be added).
+pub const TINY_SWEEP: [&str; 6] = ["--v", "20,40", "--distance", "40", "--backend", "cpu"];
+
 /// Runs the `railstab` binary with `args`.
 pub fn railstab(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_railstab"))
