@@ -183,19 +183,9 @@ fn map_resumes_and_merges_shards_to_the_same_csv() {
     let dir = tempfile::tempdir().unwrap();
     let path = |name: &str| dir.path().join(name);
     let map = |out: &std::path::Path, extra: &[&str]| {
-        let mut args = vec![
-            "map",
-            "--radii",
-            "600,inf",
-            "--v",
-            "20,40",
-            "--distance",
-            "40",
-            "--backend",
-            "cpu",
-            "-o",
-        ];
-        args.push(out.to_str().unwrap());
+        let mut args = vec!["map", "--radii", "600,inf"];
+        args.extend(common::TINY_SWEEP);
+        args.extend(["-o", out.to_str().unwrap()]);
         args.extend_from_slice(extra);
         let out = railstab(&args);
         assert!(
@@ -224,6 +214,8 @@ fn map_resumes_and_merges_shards_to_the_same_csv() {
         std::fs::read_to_string(path("cut").join("map.csv")).unwrap(),
         full
     );
+    let critical_of = |dir: &str| std::fs::read_to_string(path(dir).join("critical.csv")).unwrap();
+    assert_eq!(critical_of("cut"), critical);
     // Two shards merged.
     map(&path("sharded"), &["--shard", "1/2"]);
     map(&path("sharded"), &["--shard", "2/2"]);
@@ -242,7 +234,12 @@ fn map_resumes_and_merges_shards_to_the_same_csv() {
         "-o",
         merged.to_str().unwrap(),
     ]);
-    assert_eq!(std::fs::read_to_string(merged).unwrap(), full);
+    assert_eq!(std::fs::read_to_string(&merged).unwrap(), full);
+    // The merged file, evaluated by a resume with nothing left to run.
+    std::fs::create_dir_all(path("evaluated")).unwrap();
+    std::fs::copy(&merged, path("evaluated").join("map.csv")).unwrap();
+    map(&path("evaluated"), &["--resume"]);
+    assert_eq!(critical_of("evaluated"), critical);
 }
 
 #[test]

@@ -1,33 +1,36 @@
 //! `railstab map` (the main job) and `railstab bifurcation` (one radius): speed sweeps over
 //! radii run as one batch, `map.csv` (one row per case), `critical.csv` (v_n, v_s and flags
-//! per radius), and the pair of diagrams: max y_lw and p-t-p y_lw against speed.
+//! per radius, also printed as a table at the end), and the pair of diagrams: max y_lw and
+//! p-t-p y_lw against speed.
 
 use super::engine_args::EngineArgs;
 use super::setup::{SetupArgs, TrackArgs};
 use crate::analysis::critical::{critical_speeds, CriticalSpeeds, SweepPoint};
-use crate::ensemble::{case::format_radius, parse_range, BatchResults, Case, Summary};
+use crate::analysis::RunClass;
+use crate::ensemble::{parse_range, BatchResults, Case, Summary};
 use crate::error::InputError;
-use crate::report::{svg, Panel, Series, Style};
+use crate::report::bifurcation::{sweep_panel, Branch, SweepValue};
+use crate::report::critical::{critical_csv, critical_table};
+use crate::report::{svg, Panel};
 use crate::simulate::StepSize;
 use crate::track::parse_radius;
 use clap::Args;
-use std::io::Write;
 
 /// Sweep options shared by `map` and `bifurcation`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     /// Speeds [m/s]: `start:end:step` or a comma list.
-    #[arg(long = "v", default_value = "5:70:1")]
+    #[arg(long = "v", default_value = "5:70:1", allow_hyphen_values = true)]
     pub speeds: String,
     /// Initial lateral displacements of both wheelsets [m]: one value, a list or a range.
-    #[arg(long, default_value = "0.0045")]
+    #[arg(long, default_value = "0.0045", allow_hyphen_values = true)]
     pub y0: String,
     /// Distance of every run [m].
-    #[arg(long, default_value_t = 2000.0)]
+    #[arg(long, default_value_t = 2000.0, allow_hyphen_values = true)]
     pub distance: f64,
     /// Integration step [s], or `auto`: chosen per speed so that the fastest creep-damped
     /// mode is resolved (see the README, "time step").
-    #[arg(long, default_value = "auto")]
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     pub dt: StepSize,
     #[command(flatten)]
     pub setup: SetupArgs,
@@ -41,7 +44,8 @@ pub struct MapArgs {
     /// Curve radii [m], `inf` for straight track.
     #[arg(
         long,
-        default_value = "300,450,600,750,900,1200,2000,3000,4000,6000,10000,inf"
+        default_value = "300,450,600,750,900,1200,2000,3000,4000,6000,10000,inf",
+        allow_hyphen_values = true
     )]
     pub radii: String,
     #[command(flatten)]
@@ -93,17 +97,19 @@ fn sweep(radii: &[f64], track: &TrackArgs, args: &SweepArgs, name: &str) -> anyh
     } else {
         "bifurcation_critical.csv"
     });
-    write_critical(&per_radius, &critical_path)?;
+    std::fs::write(&critical_path, critical_csv(&per_radius))
+        .map_err(|e| InputError::io(&critical_path, e))?;
     eprintln!("wrote {}", critical_path.display());
     for (file, label, metric) in [
         ("max.svg", "max y_lw [mm]", Metric::Max),
         ("ptp.svg", "p-t-p y_lw [mm]", Metric::Ptp),
     ] {
         let path = args.engine.output.join(format!("{name}_{file}"));
-        let panel = diagram(radii, &cases, &results, label, metric, &per_radius);
+        let panel = diagram(&cases, &results, label, metric, &per_radius);
         svg::write(&path, &[panel], 1).map_err(|e| InputError::io(&path, e))?;
         eprintln!("wrote {}", path.display());
     }
+    print!("{}", critical_table(&per_radius));
     Ok(())
 }
 
@@ -154,53 +160,38 @@ fn evaluate(radii: &[f64], cases: &[Case], results: &BatchResults) -> Vec<(f64, 
         .collect()
 }
 
-fn write_critical(
-    per_radius: &[(f64, CriticalSpeeds)],
-    path: &std::path::Path,
-) -> Result<(), InputError> {
-    let mut text = String::from("radius_m,v_n_mps,v_s_mps,flags\n");
-    let opt = |v: Option<f64>| v.map(|x| format!("{x}")).unwrap_or_default();
-    for (r, c) in per_radius {
-        text += &format!(
-            "{},{},{},{}\n",
-            format_radius(*r),
-            opt(c.v_n_mps),
-            opt(c.v_s_mps),
-            c.flags.join(";")
-        );
-    }
-    std::fs::File::create(path)
-        .and_then(|mut f| f.write_all(text.as_bytes()))
-        .map_err(|e| InputError::io(path, e))
-}
-
-/// One labelled line per radius (and per y0), v_n marked for single-radius diagrams.
+/// The diagram of `metric` (see [`crate::report::bifurcation`]): one branch per radius, and
+/// for a single radius v_n and v_s as vertical lines too.
 fn diagram(
-    radii: &[f64],
     cases: &[Case],
     results: &BatchResults,
     label: &str,
     metric: Metric,
     per_radius: &[(f64, CriticalSpeeds)],
 ) -> Panel {
-    let mut panel = Panel::new(format!("{label} against speed"), "v [m/s]", label);
-    for &r in radii {
-        let points: Vec<(f64, f64)> = runs_of(r, cases, results)
-            .map(|(c, s)| {
-                let value = match metric {
-                    Metric::Max => s.y_max_m,
-                    Metric::Ptp => s.ptp_m,
-                };
-                (c.v_mps, value.map_or(f64::NAN, |v| v * 1e3))
-            })
-            .collect();
-        let name = if r.is_infinite() {
-            "straight".to_string()
-        } else {
-            format!("R {r} m")
-        };
-        panel.series.push(Series::new(name, points, Style::Line));
-    }
+    let branches: Vec<Branch> = per_radius
+        .iter()
+        .map(|(r, critical)| Branch {
+            label: if r.is_infinite() {
+                "straight".to_string()
+            } else {
+                format!("R {r} m")
+            },
+            points: runs_of(*r, cases, results)
+                .map(|(c, s)| SweepValue {
+                    v_mps: c.v_mps,
+                    value: match metric {
+                        Metric::Max => s.y_max_m,
+                        Metric::Ptp => s.ptp_m,
+                    }
+                    .map(|v| v * 1e3),
+                    unbounded: s.class() == Some(RunClass::Unbounded),
+                })
+                .collect(),
+            critical,
+        })
+        .collect();
+    let mut panel = sweep_panel(&format!("{label} against speed"), label, &branches);
     if let [(_, c)] = per_radius {
         for (v, text) in [(c.v_n_mps, "v_n"), (c.v_s_mps, "v_s")] {
             if let Some(v) = v {

@@ -1,6 +1,9 @@
-//! Output: SVG line plots (hand-written SVG, no font or system dependency) and CSV helpers.
+//! Output: SVG line plots (hand-written SVG, no font or system dependency), bifurcation
+//! diagrams of speed sweeps, CSV helpers and the critical-speed table.
 
+pub mod bifurcation;
+pub mod critical;
 pub mod svg;
 pub mod tables;
 
-pub use svg::{Panel, Series, Style};
+pub use svg::{Panel, Series, Style, Symbol};
