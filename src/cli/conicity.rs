@@ -32,7 +32,7 @@ pub struct ConicityArgs {
     #[arg(long, value_enum, default_value_t = ContactModel::Rigid)]
     pub contact: ContactModel,
     /// Vertical wheel load of the elastic contact [N] (default: HSFV1's static wheel load).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub wheel_load: Option<f64>,
 }
 

@@ -120,6 +120,7 @@ mod tests {
         "roll",
         "turn",
         "inputs",
+        "contact",
     ];
 
     /// Every numeric option of every command takes a value written `-0.0045` or

@@ -40,7 +40,7 @@ pub struct TablesArgs {
     pub contact: ContactModel,
     /// Vertical wheel load the elastic tables are built for [N] (default: HSFV1's static
     /// wheel load, 85 307 N).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub wheel_load: Option<f64>,
 }
 
