@@ -1,6 +1,8 @@
-//! Wheel/rail contact mechanics: the Hertz ellipse ([`hertz`]), Kalker's linear creepage
-//! coefficients ([`kalker`]), the reference FASTSIM ([`fastsim`]) and the fixed-work,
-//! GPU-ready FASTSIM kernel ([`simplified`]).
+//! Wheel/rail contact mechanics: the Hertz ellipse ([`hertz`]), the non-Hertzian normal
+//! contact of Kik and Piotrowski on strips ([`elastic`]), Kalker's linear creepage
+//! coefficients ([`kalker`]), the reference FASTSIM ([`fastsim`], on an ellipse or strip by
+//! strip on a non-elliptic patch) and the fixed-work, GPU-ready FASTSIM kernel
+//! ([`simplified`]).
 //!
 //! # Axes and signs (shared by every function here)
 //! Contact-local, right-handed axes at the contact point:
