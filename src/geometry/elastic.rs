@@ -9,7 +9,7 @@
 
 use super::layout::{ContactPair, WheelSide, SAMPLE_STEP};
 use super::search::{ContactSolution, GeometryError, WheelContact, WheelSlice};
-use crate::contact::elastic::{carry_load, PatchLoad, Strip};
+use crate::contact::elastic::{carry_load, LoadedContact, PatchLoad, Strip};
 use crate::contact::Material;
 
 /// At most this many patches per wheel are kept (the most loaded; more are very rare).
@@ -29,7 +29,7 @@ pub struct ElasticSettings {
 }
 
 impl ElasticSettings {
-    /// 0.1 mm strips (converged to < 1 µm of Δr, see the tests).
+    /// 0.1 mm strips (Δr within 2 µm of 0.04 mm strips, see the tests).
     pub fn new(material: Material, wheel_load: f64) -> ElasticSettings {
         ElasticSettings {
             material,
@@ -83,8 +83,9 @@ impl ElasticWheel {
     }
 }
 
-/// Gaps above the lowest beyond which no strip is sampled [m]: ten times the deepest
-/// approach a wheel load reaches on this pair (≈ 0.15 mm at 85 kN on the flange).
+/// Gaps above the lowest beyond which no strip is sampled at first [m]: above the deepest
+/// vertical approach the static load reaches on S1002/UIC60 (0.66 mm, flange contact at
+/// the table's edge); a deeper solution is solved again in a window four times its approach.
 const GAP_WINDOW: f64 = 1.5e-3;
 
 /// The strips of one wheel and the slices they came from (`None`: no contact possible).
@@ -93,7 +94,8 @@ struct Sliced {
     slices: Vec<Option<WheelSlice>>,
 }
 
-/// Strips of one wheel at the rigid pose of `solution` (gaps measured from the lowest).
+/// Strips of one wheel at the rigid pose of `solution` (gaps measured from the lowest; none
+/// sampled more than `gap_window` above it).
 fn strips_of(
     pair: &ContactPair,
     side: WheelSide,
@@ -101,9 +103,10 @@ fn strips_of(
     y_rel: f64,
     yaw: f64,
     strip_width: f64,
+    gap_window: f64,
 ) -> Sliced {
     let stride = ((strip_width / SAMPLE_STEP).round() as usize).max(1);
-    let slices = pair.wheel_slices(side, y_rel, yaw, solution.roll, stride, GAP_WINDOW);
+    let slices = pair.wheel_slices(side, y_rel, yaw, solution.roll, stride, gap_window);
     let lowest = slices
         .iter()
         .flatten()
@@ -204,6 +207,43 @@ fn summarise(
     }
 }
 
+/// The strips of wheel `side` at the rigid pose and the patches carrying the load: solved in
+/// the first gap window, and again in a wider one if the approach reaches it (strips above
+/// the window cannot touch at a shallower approach, so the solution is the same as with
+/// every strip).
+fn solve(
+    pair: &ContactPair,
+    side: WheelSide,
+    solution: &ContactSolution,
+    y_rel: f64,
+    yaw: f64,
+    settings: &ElasticSettings,
+) -> Result<(Sliced, LoadedContact), GeometryError> {
+    let mut window = GAP_WINDOW;
+    loop {
+        let sliced = strips_of(
+            pair,
+            side,
+            solution,
+            y_rel,
+            yaw,
+            settings.strip_width,
+            window,
+        );
+        let loaded = carry_load(
+            &sliced.strips,
+            settings.wheel_load,
+            settings.material,
+            MAX_APPROACH,
+        )
+        .map_err(|_| GeometryError::NoOverlap { side, y_rel, yaw })?;
+        if loaded.approach < window || window >= MAX_APPROACH {
+            return Ok((sliced, loaded));
+        }
+        window = (4.0 * loaded.approach).min(MAX_APPROACH);
+    }
+}
+
 /// The elastic contact of wheel `side` at the rigid pose `solution` (of `y_rel`, `yaw`)
 /// carrying `settings.wheel_load` vertically.
 pub fn elastic_wheel(
@@ -214,14 +254,7 @@ pub fn elastic_wheel(
     yaw: f64,
     settings: &ElasticSettings,
 ) -> Result<ElasticWheel, GeometryError> {
-    let sliced = strips_of(pair, side, solution, y_rel, yaw, settings.strip_width);
-    let loaded = carry_load(
-        &sliced.strips,
-        settings.wheel_load,
-        settings.material,
-        MAX_APPROACH,
-    )
-    .map_err(|_| GeometryError::NoOverlap { side, y_rel, yaw })?;
+    let (sliced, loaded) = solve(pair, side, solution, y_rel, yaw, settings)?;
     let mut summaries: Vec<PatchSummary> = loaded
         .patches
         .iter()
@@ -292,14 +325,7 @@ pub fn elastic_patch_strips(
     yaw: f64,
     settings: &ElasticSettings,
 ) -> Result<Vec<PatchStrips>, GeometryError> {
-    let sliced = strips_of(pair, side, solution, y_rel, yaw, settings.strip_width);
-    let loaded = carry_load(
-        &sliced.strips,
-        settings.wheel_load,
-        settings.material,
-        MAX_APPROACH,
-    )
-    .map_err(|_| GeometryError::NoOverlap { side, y_rel, yaw })?;
+    let (sliced, loaded) = solve(pair, side, solution, y_rel, yaw, settings)?;
     Ok(loaded
         .patches
         .iter()
