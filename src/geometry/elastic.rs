@@ -83,10 +83,16 @@ impl ElasticWheel {
     }
 }
 
-/// Gaps above the lowest beyond which no strip is sampled at first [m]: above the deepest
-/// vertical approach the static load reaches on S1002/UIC60 (0.66 mm, flange contact at
-/// the table's edge); a deeper solution is solved again in a window four times its approach.
-const GAP_WINDOW: f64 = 1.5e-3;
+/// Gaps above the lowest beyond which no strip is sampled at first [m]: four times the
+/// tread's approach under the static load on S1002/UIC60 (0.07–0.11 mm); a deeper solution
+/// (flange contact reaches 0.66 mm vertically) is solved again in a window four times its
+/// approach.
+const GAP_WINDOW: f64 = 4e-4;
+
+/// How far below the window the approach must stay for the window's solution to be exact
+/// [m]: a 1 mm scan cell of a profile with curvature radius >= 5 mm dips at most 25 µm
+/// below its ends.
+const WINDOW_MARGIN: f64 = 5e-5;
 
 /// The strips of one wheel and the slices they came from (`None`: no contact possible).
 struct Sliced {
@@ -237,7 +243,7 @@ fn solve(
             MAX_APPROACH,
         )
         .map_err(|_| GeometryError::NoOverlap { side, y_rel, yaw })?;
-        if loaded.approach < window || window >= MAX_APPROACH {
+        if loaded.approach < window - WINDOW_MARGIN || window >= MAX_APPROACH {
             return Ok((sliced, loaded));
         }
         window = (4.0 * loaded.approach).min(MAX_APPROACH);
