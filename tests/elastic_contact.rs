@@ -35,10 +35,7 @@ fn elastic_delta_r(tables: &ContactTables) -> Vec<f64> {
     tables
         .entries
         .iter()
-        .map(|e| {
-            let [l, r] = e.elastic.unwrap();
-            l.contact.rolling_radius - r.contact.rolling_radius
-        })
+        .map(|e| e.elastic_delta_r().unwrap())
         .collect()
 }
 
@@ -333,14 +330,7 @@ fn equivalent_table_against_the_exact_elastic_contact_on_run_states() {
                         &pair, side, &rigid, y_rel, yaw, &settings,
                     )
                     .unwrap();
-                    let shares = exact.load_shares();
-                    let (ea, eb) = exact
-                        .patches()
-                        .iter()
-                        .zip(&shares)
-                        .fold((0.0, 0.0), |(a, b), (p, s)| {
-                            (a + s * p.semi_a, b + s * p.semi_b)
-                        });
+                    let (ea, eb) = exact.equivalent_ellipse();
                     let root = wheel.normal.cbrt();
                     let (ta, tb) = (e.coeff_a * root, e.coeff_b * root);
                     d_r = d_r.max((exact.contact.rolling_radius - e.rolling_radius).abs());

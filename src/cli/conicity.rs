@@ -56,9 +56,9 @@ pub fn run(args: &ConicityArgs) -> anyhow::Result<()> {
         ContactModel::Rigid => delta_r_function(&pair, 0.015, 5e-5)?,
         ContactModel::Elastic => {
             let grid = TableGrid::symmetric(0.015, 5e-5, 0.0, 1);
-            let tables =
-                ContactTables::build_elastic(&pair, &grid, &elastic_settings(args.wheel_load)?)?;
-            elastic_delta_r(&tables)
+            ContactTables::build_elastic(&pair, &grid, &elastic_settings(args.wheel_load)?)?
+                .elastic_delta_r_curve()
+                .expect("elastic tables carry the elastic Δr")
         }
     };
     let amplitudes: Vec<f64> = match args.amplitude {
@@ -77,19 +77,4 @@ pub fn run(args: &ConicityArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
-}
-
-/// Lateral shifts and the elastic Δr of a one-yaw elastic table.
-fn elastic_delta_r(tables: &ContactTables) -> (Vec<f64>, Vec<f64>) {
-    let y = (0..tables.grid.y_count).map(|i| tables.grid.y(i)).collect();
-    let dr = tables
-        .entries
-        .iter()
-        .map(|e| {
-            e.elastic.map_or(e.contact.delta_r(), |[l, r]| {
-                l.contact.rolling_radius - r.contact.rolling_radius
-            })
-        })
-        .collect();
-    (y, dr)
 }

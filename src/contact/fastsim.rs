@@ -196,12 +196,7 @@ pub fn fastsim_with_coefficients(
             adhesion_fraction: 1.0,
         };
     }
-    // Stick slopes dp/dx: the rigid slip divided by the flexibilities L1, L2, L3.
-    let slopes = StickSlopes {
-        xi: creepage.xi * 3.0 * coefficients.c11 * g / (8.0 * a),
-        eta: creepage.eta * 3.0 * coefficients.c22 * g / (8.0 * a),
-        phi: creepage.phi * 4.0 * coefficients.c23 * g * (a * b).sqrt() / (PI * a * a),
-    };
+    let slopes = StickSlopes::new(creepage, coefficients, a, b, g);
     let bound = BoundShape::new(config.bound, mu.max(0.0) * normal_force, a, b);
     let strips = config.strips.max(1);
     let dy = 2.0 * b / strips as f64;
@@ -258,12 +253,8 @@ pub fn fastsim_strips(
     points: usize,
 ) -> Creep<f64> {
     let (a, b, g) = (ellipse.a, ellipse.b, ellipse.shear_modulus);
-    let slopes = StickSlopes {
-        xi: creepage.xi * 3.0 * coefficients.c11 * g / (8.0 * a),
-        eta: creepage.eta * 3.0 * coefficients.c22 * g / (8.0 * a),
-        phi: creepage.phi * 4.0 * coefficients.c23 * g * (a * b).sqrt() / (PI * a * a),
-    };
-    let per_xi = 3.0 * coefficients.c11 * g / (8.0 * a);
+    let slopes = StickSlopes::new(creepage, coefficients, a, b, g);
+    let per_xi = StickSlopes::xi_per_creepage(coefficients, a, g);
     let mut total = StripSums::default();
     for strip in strips
         .iter()
@@ -294,6 +285,22 @@ struct StickSlopes {
     xi: f64,
     eta: f64,
     phi: f64,
+}
+
+impl StickSlopes {
+    /// The rigid slip divided by the flexibilities L1, L2, L3 of the ellipse `a`, `b`.
+    fn new(creepage: Creepage<f64>, c: CreepCoefficients, a: f64, b: f64, g: f64) -> Self {
+        StickSlopes {
+            xi: creepage.xi * 3.0 * c.c11 * g / (8.0 * a),
+            eta: creepage.eta * 3.0 * c.c22 * g / (8.0 * a),
+            phi: creepage.phi * 4.0 * c.c23 * g * (a * b).sqrt() / (PI * a * a),
+        }
+    }
+
+    /// The longitudinal slope per unit of longitudinal creepage, `1 / L1` (for offsets).
+    fn xi_per_creepage(c: CreepCoefficients, a: f64, g: f64) -> f64 {
+        3.0 * c.c11 * g / (8.0 * a)
+    }
 }
 
 /// `mu p_z(x, y)` as a function of the strip half-length and x.

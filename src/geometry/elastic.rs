@@ -73,6 +73,16 @@ impl ElasticWheel {
         &self.patches[..self.patch_count]
     }
 
+    /// The equivalent ellipse of the whole wheel: the patches' semi-axes `(a, b)` [m]
+    /// blended by load share (what the model table's creep forces use).
+    pub fn equivalent_ellipse(&self) -> (f64, f64) {
+        let (a, b) = self.patches().iter().fold((0.0, 0.0), |(a, b), p| {
+            (a + p.normal_force * p.semi_a, b + p.normal_force * p.semi_b)
+        });
+        let total: f64 = self.patches().iter().map(|p| p.normal_force).sum();
+        (a / total, b / total)
+    }
+
     /// Load share of each kept patch.
     pub fn load_shares(&self) -> Vec<f64> {
         let total: f64 = self.patches().iter().map(|p| p.normal_force).sum();
@@ -156,9 +166,9 @@ fn strips_of(
     Sliced { strips, slices }
 }
 
-/// Load-weighted mean of the contact descriptions (`weights` over `contacts`); the contact
-/// angle from the direction of the summed normal forces.
-fn weighted_contact(contacts: &[WheelContact], weights: &[f64]) -> WheelContact {
+/// Load-weighted mean of the contact descriptions (`weights` over `contacts`, normal forces)
+/// and the magnitude of the summed normal forces; the contact angle is their direction.
+fn weighted_contact(contacts: &[WheelContact], weights: &[f64]) -> (WheelContact, f64) {
     let total: f64 = weights.iter().sum();
     let mean = |f: &dyn Fn(&WheelContact) -> f64| -> f64 {
         contacts
@@ -175,7 +185,7 @@ fn weighted_contact(contacts: &[WheelContact], weights: &[f64]) -> WheelContact 
             let (ks, kc) = k.contact_angle.sin_cos();
             (s + w * ks, c + w * kc)
         });
-    WheelContact {
+    let contact = WheelContact {
         rolling_radius: mean(&|c| c.rolling_radius),
         contact_angle: sin.atan2(cos),
         y_wheel: mean(&|c| c.y_wheel),
@@ -184,7 +194,8 @@ fn weighted_contact(contacts: &[WheelContact], weights: &[f64]) -> WheelContact 
         lateral_arm: mean(&|c| c.lateral_arm),
         curv_x: mean(&|c| c.curv_x),
         curv_y: mean(&|c| c.curv_y),
-    }
+    };
+    (contact, sin.hypot(cos))
 }
 
 fn summarise(
@@ -197,7 +208,7 @@ fn summarise(
         .iter()
         .map(|s| s.as_ref().map_or_else(WheelContact::default, describe))
         .collect();
-    let contact = weighted_contact(&contacts, &patch.loads);
+    let (contact, _) = weighted_contact(&contacts, &patch.loads);
     let semi_b = 0.5 * patch.width(&sliced.strips);
     let area = patch.area(&sliced.strips);
     PatchSummary {
@@ -280,18 +291,14 @@ pub fn elastic_wheel(
     patches[..summaries.len()].copy_from_slice(&summaries);
     let forces: Vec<f64> = summaries.iter().map(|p| p.normal_force).collect();
     let contacts: Vec<WheelContact> = summaries.iter().map(|p| p.contact).collect();
-    let contact = weighted_contact(&contacts, &forces);
-    // Resultant of the patch normals (each along its own contact angle).
-    let (fs, fc) = summaries.iter().fold((0.0, 0.0), |(s, c), p| {
-        let (ps, pc) = p.contact.contact_angle.sin_cos();
-        (s + p.normal_force * ps, c + p.normal_force * pc)
-    });
+    // The resultant of the patch normals, each along its own contact angle.
+    let (contact, normal_force) = weighted_contact(&contacts, &forces);
     Ok(ElasticWheel {
         approach: loaded.approach,
         patch_count: summaries.len(),
         patches,
         contact,
-        normal_force: fs.hypot(fc),
+        normal_force,
     })
 }
 

@@ -101,6 +101,15 @@ pub struct TableEntry {
     pub elastic: Option<[ElasticWheel; 2]>,
 }
 
+impl TableEntry {
+    /// Elastic rolling-radius difference r_left − r_right [m] (load-weighted), when the
+    /// entry carries the elastic contact.
+    pub fn elastic_delta_r(&self) -> Option<f64> {
+        self.elastic
+            .map(|[l, r]| l.contact.rolling_radius - r.contact.rolling_radius)
+    }
+}
+
 /// Contact tables of one wheel/rail pair.
 #[derive(Debug, Clone)]
 pub struct ContactTables {
@@ -178,6 +187,16 @@ impl ContactTables {
             .map(|i| self.at(k, i).contact.delta_r())
             .collect();
         (y, dr)
+    }
+
+    /// Lateral shifts and the elastic Δr along the zero-yaw row [m]; `None` for rigid
+    /// tables.
+    pub fn elastic_delta_r_curve(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+        let k = self.zero_yaw_row();
+        let dr = (0..self.grid.y_count)
+            .map(|i| self.at(k, i).elastic_delta_r())
+            .collect::<Option<Vec<f64>>>()?;
+        Some(((0..self.grid.y_count).map(|i| self.grid.y(i)).collect(), dr))
     }
 
     /// Linear interpolation in `y_rel` and yaw (clamped to the grid).

@@ -173,11 +173,7 @@ fn elastic_fields(w: &ElasticWheel, poisson: f64) -> Result<[f64; WHEEL_FIELDS],
             "the wheel carries no load at this table entry",
         ));
     }
-    let (a, b) = w.patches().iter().fold((0.0, 0.0), |(a, b), p| {
-        (a + p.normal_force * p.semi_a, b + p.normal_force * p.semi_b)
-    });
-    let total: f64 = w.patches().iter().map(|p| p.normal_force).sum();
-    let (a, b) = (a / total, b / total);
+    let (a, b) = w.equivalent_ellipse();
     let coeffs = creep_coefficients(a / b, poisson)?;
     let root = n.cbrt();
     Ok([

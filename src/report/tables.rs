@@ -79,11 +79,7 @@ pub fn header(elastic: bool) -> Vec<String> {
 fn elastic_values(w: &ElasticWheel) -> [f64; 13] {
     let shares = w.load_shares();
     let share = |k: usize| shares.get(k).copied().unwrap_or(0.0);
-    let (mut a, mut b) = (0.0, 0.0);
-    for (p, s) in w.patches().iter().zip(&shares) {
-        a += s * p.semi_a;
-        b += s * p.semi_b;
-    }
+    let (a, b) = w.equivalent_ellipse();
     let c = &w.contact;
     [
         c.rolling_radius,
@@ -134,8 +130,8 @@ pub fn write_csv(tables: &ContactTables, out: impl Write) -> std::io::Result<()>
                 r.curv_y,
                 c.axle_height,
             ];
-            if let Some([el, er]) = &e.elastic {
-                values.push(el.contact.rolling_radius - er.contact.rolling_radius);
+            if let (Some([el, er]), Some(delta_r)) = (&e.elastic, e.elastic_delta_r()) {
+                values.push(delta_r);
                 values.extend(elastic_values(el));
                 values.extend(elastic_values(er));
             }
