@@ -11,6 +11,7 @@ pub mod error;
 pub mod geometry;
 pub mod integrate;
 pub mod model;
+pub mod orbits;
 pub mod profile;
 pub mod real;
 pub mod report;

@@ -44,6 +44,7 @@ impl crate::ensemble::Simulator for Simulation {
 pub struct Prepared {
     pub run_case: RunCase,
     pub track: TrackCase,
+    /// The stationary state (empty for a case that brings its own initial state).
     pub stationary: Vec<f64>,
     pub x0: Vec<f64>,
     pub note: Option<String>,
@@ -75,10 +76,14 @@ impl Simulation {
             early_stop: self.batch_early_stop,
         };
         let track = self.track_case(&run_case.track, case.v_mps)?;
-        let (stationary, note) = start_state(&self.model(&track));
-        let x0 = match &case.initial_state {
-            Some(x) if x.len() == N_STATE => x.clone(),
-            _ => self.disturbed(&stationary, &run_case),
+        // A case that brings its own state needs no stationary solution to start from.
+        let (stationary, note, x0) = match &case.initial_state {
+            Some(x) if x.len() == N_STATE => (Vec::new(), None, x.clone()),
+            _ => {
+                let (stationary, note) = start_state(&self.model(&track));
+                let x0 = self.disturbed(&stationary, &run_case);
+                (stationary, note, x0)
+            }
         };
         check_case(&run_case)?;
         Ok(Prepared {

@@ -307,6 +307,18 @@ fn check_case(case: &RunCase) -> Result<(), InputError> {
     Ok(())
 }
 
+/// Steps of `step_m` metres that cover `distance_m`: the next whole number, or the nearest
+/// one where the quotient is whole to rounding (a run of `T` in `T / n` steps is `n` steps).
+pub fn steps_to_cover(distance_m: f64, step_m: f64) -> u64 {
+    let exact = distance_m / step_m;
+    let nearest = exact.round();
+    if (exact - nearest).abs() <= 1e-9 * nearest.max(1.0) {
+        nearest as u64
+    } else {
+        exact.ceil() as u64
+    }
+}
+
 /// A spacing along the track as a whole number of steps of `step_m` metres (at least one).
 pub fn whole_steps(spacing_m: f64, step_m: f64) -> u64 {
     ((spacing_m / step_m).round() as u64).max(1)
@@ -339,7 +351,7 @@ impl StepPlan {
         let step_m = case.speed_mps * case.dt_s;
         let sample_every = whole_steps(SAMPLE_SPACING_M, step_m);
         StepPlan {
-            steps: (case.distance_m / step_m).ceil() as u64,
+            steps: steps_to_cover(case.distance_m, step_m),
             sample_every,
             tail_start_m: case.distance_m * (1.0 - TAIL_FRACTION),
             y_limit: table.y_max().as_f64() - 1e-4,
