@@ -1,20 +1,22 @@
 //! `railstab diagram`: the complete bifurcation diagram of one radius in one SVG, assembled
-//! from the outputs of `bifurcation`, `threshold` and `linear` in one folder: stationary branch,
-//! stable periodic branch (solid), unstable periodic branch (dashed), v_n, v_c and v_s marked.
+//! from the outputs of `bifurcation`, `threshold`, `linear` and `orbits` in one folder:
+//! stationary branch, stable periodic branch (solid), unstable periodic branch (dashed), the
+//! computed orbits (stable solid, unstable dashed, folds and Hopf end), v_n, v_c and v_s marked.
 
 use crate::analysis::critical::is_hunting;
 use crate::analysis::RunClass;
 use crate::error::InputError;
+use crate::report::orbits::{branch_series, DrawnOrbit};
 use crate::report::{svg, Panel, Series, Style};
 use clap::Args;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-/// Draw the complete bifurcation diagram from `bifurcation.csv`, `threshold.csv` and
-/// `linear.csv` (each optional except the first) in `--dir`.
+/// Draw the complete bifurcation diagram from `bifurcation.csv`, `threshold.csv`,
+/// `linear.csv` and `orbits.csv` (each optional except the first) in `--dir`.
 #[derive(Debug, Args)]
 pub struct DiagramArgs {
-    /// Folder with the CSV outputs of `bifurcation`, `threshold`, `linear`.
+    /// Folder with the CSV outputs of `bifurcation`, `threshold`, `linear`, `orbits`.
     #[arg(long, default_value = ".")]
     pub dir: PathBuf,
     /// Output SVG (default DIR/diagram.svg).
@@ -67,6 +69,27 @@ fn linear_critical_speed(rows: &[HashMap<String, String>]) -> Option<f64> {
         .map(|w| w[0].0 + (w[1].0 - w[0].0) * (-w[0].1) / (w[1].1 - w[0].1))
 }
 
+/// The folds and the Hopf end of `railstab orbits`' summary, when it is there.
+fn orbit_markers(path: &Path) -> Result<Vec<(f64, String)>, InputError> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| InputError::io(path, e))?;
+    let summary: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| InputError::file(&name, e.to_string()))?;
+    let mut markers: Vec<(f64, String)> = summary["folds_v_mps"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|v| Some((v.as_f64()?, "fold".to_string())))
+        .collect();
+    if let Some(v) = summary["hopf_v_mps"].as_f64() {
+        markers.push((v, "Hopf".to_string()));
+    }
+    Ok(markers)
+}
+
 pub fn run(args: &DiagramArgs) -> anyhow::Result<()> {
     let runs_path = args.dir.join("bifurcation.csv");
     let runs = read_rows(&runs_path)?.ok_or_else(|| {
@@ -107,6 +130,24 @@ pub fn run(args: &DiagramArgs) -> anyhow::Result<()> {
             unstable,
             Style::Dashed,
         ));
+    }
+    if let Some(rows) = read_rows(&args.dir.join("orbits.csv"))? {
+        let drawn: Vec<DrawnOrbit> = rows
+            .iter()
+            .filter_map(|r| {
+                Some(DrawnOrbit {
+                    v_mps: number(r, "v_mps")?,
+                    value: number(r, "y_max_m")? * 1e3,
+                    stable: r.get("stable")?.parse().ok()?,
+                })
+            })
+            .collect();
+        panel
+            .series
+            .extend(branch_series("computed orbits", &drawn));
+        panel
+            .markers
+            .extend(orbit_markers(&args.dir.join("orbits_summary.json"))?);
     }
     if let Some(rows) = read_rows(&args.dir.join("bifurcation_critical.csv"))? {
         if let Some(row) = rows.first() {

@@ -26,9 +26,10 @@ pub enum BackendChoice {
     Gpu,
 }
 
-/// Options of the batch engine.
+/// Who runs the simulations and how: backend, adapter, precision, CPU threads. Part of
+/// [`EngineArgs`]; `orbits` takes it alone.
 #[derive(Debug, Clone, PartialEq, Args)]
-pub struct EngineArgs {
+pub struct BackendArgs {
     /// Who runs the batch of simulations.
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
@@ -49,6 +50,24 @@ pub struct EngineArgs {
         value_parser = super::parse_count
     )]
     pub threads: usize,
+}
+
+impl Default for BackendArgs {
+    fn default() -> Self {
+        BackendArgs {
+            backend: BackendChoice::Auto,
+            adapter: None,
+            precision: Precision::F64,
+            threads: 0,
+        }
+    }
+}
+
+/// Options of the batch engine.
+#[derive(Debug, Clone, PartialEq, Args)]
+pub struct EngineArgs {
+    #[command(flatten)]
+    pub compute: BackendArgs,
     /// Keep the rows already in the output (from an interrupted run of the same grid) and run
     /// only the missing cases; an output of another grid is an error.
     #[arg(long)]
@@ -89,10 +108,7 @@ pub struct EngineArgs {
 impl Default for EngineArgs {
     fn default() -> Self {
         EngineArgs {
-            backend: BackendChoice::Auto,
-            adapter: None,
-            precision: Precision::F64,
-            threads: 0,
+            compute: BackendArgs::default(),
             resume: false,
             shard: None,
             output: PathBuf::from("."),
@@ -163,6 +179,16 @@ impl EngineArgs {
         SeriesRequest::new(self.series_case.clone(), self.series_spacing)
     }
 
+    /// The backend chosen by `--backend` for `simulator` (see [`BackendArgs::backend`]).
+    pub fn backend<'a, S: Simulator + 'a>(
+        &self,
+        simulator: S,
+    ) -> anyhow::Result<Box<dyn Backend + 'a>> {
+        self.compute.backend(simulator)
+    }
+}
+
+impl BackendArgs {
     /// The backend chosen by `--backend` for `simulator`: `cpu` a rayon pool; `gpu` the GPU
     /// backend on `--adapter` (an error naming the reason when there is none or the
     /// simulator is not the vehicle model); `auto` the GPU on a hardware adapter, else the
@@ -275,7 +301,7 @@ mod tests {
         assert_eq!(e.run_options("map").series.cases, vec![4, 7]);
         assert_eq!(e.series_request().spacing_m, 0.25);
         assert_eq!(e.shard(), Shard::new(3, 8).unwrap());
-        assert!(e.resume && e.threads == 2 && e.backend == BackendChoice::Cpu);
+        assert!(e.resume && e.compute.threads == 2 && e.compute.backend == BackendChoice::Cpu);
         assert_eq!(
             e.output_file("map.csv"),
             PathBuf::from("out/map.shard-3-of-8.csv")
@@ -295,7 +321,7 @@ mod tests {
     #[test]
     fn gpu_is_a_clear_error_and_auto_falls_back_to_cpu() {
         let gpu = parse(&["--backend", "gpu", "--adapter", "no such adapter"]).unwrap();
-        assert_eq!(gpu.adapter.as_deref(), Some("no such adapter"));
+        assert_eq!(gpu.compute.adapter.as_deref(), Some("no such adapter"));
         let err = gpu.backend(Nothing).err().unwrap().to_string();
         assert!(err.contains("vehicle model"), "{err}");
         let auto = parse(&["--threads", "1"]).unwrap();

@@ -36,7 +36,7 @@ pub struct LinearArgs {
 }
 
 /// Jacobian of the model about its stationary solution at speed `v`.
-fn jacobian_at(
+pub(crate) fn jacobian_at(
     sim: &Simulation,
     track: &crate::track::Track,
     v: f64,

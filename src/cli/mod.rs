@@ -9,6 +9,7 @@ pub mod gpu_info;
 pub mod linear;
 pub mod map;
 pub mod merge;
+pub mod orbits;
 pub mod pair;
 pub mod ramp;
 pub mod series;
@@ -51,6 +52,9 @@ pub enum Command {
     Ramp(ramp::RampArgs),
     /// Continuation by series: decreasing speeds, each run from the previous final state.
     Continuation(ramp::ContinuationArgs),
+    /// Periodic orbits by shooting, Floquet multipliers, continuation through the fold (v_n)
+    /// and the unstable branch to the Hopf point.
+    Orbits(orbits::OrbitsArgs),
     /// The complete bifurcation diagram of one radius from bifurcation/threshold/linear outputs.
     Diagram(diagram::DiagramArgs),
     /// GPU adapters, their limits, and which one the GPU backend would use.
@@ -94,6 +98,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Threshold(args) => threshold::run(&args),
         Command::Ramp(args) => ramp::run_ramp(&args),
         Command::Continuation(args) => ramp::run_continuation(&args),
+        Command::Orbits(args) => orbits::run(&args),
         Command::Diagram(args) => diagram::run(&args),
         Command::Merge(args) => merge::run(&args),
         Command::GpuInfo(args) => gpu_info::run(&args),

@@ -11,7 +11,10 @@
 //!
 //! The branch ends when the parameter leaves its window, when the orbit's amplitude falls
 //! below `min_ptp` (the orbit shrinks into the stationary solution at a Hopf point,
-//! estimated from the last two orbits by `ptp^2` linear in `p`), after `max_points`, or
+//! estimated from the last two orbits above `min_ptp` by `ptp^2` linear in `p`; the step is
+//! halved whenever the amplitude has more than halved, and a step that jumps from above
+//! `4 min_ptp` to below `min_ptp` is retried with a quarter of its length), after
+//! `max_points`, or
 //! when the corrector fails at the smallest step.
 
 use super::flow::Flow;
@@ -134,14 +137,25 @@ pub fn follow_branch<F: Flow>(
             tangent: &tangent,
             period_scale: scales[n],
         };
-        match correct(flow, &guess, steps, constraint, true, &options.newton) {
-            Ok(next) => {
+        let last_ptp = points.last().expect("the first point").orbit.ptp();
+        let outcome = correct(flow, &guess, steps, constraint, true, &options.newton)
+            .and_then(|next| Ok((Orbit::of(flow, &next)?, next)));
+        match outcome {
+            Ok((orbit, next)) => {
                 let (lo, hi) = options.param_range;
                 if !(lo..=hi).contains(&next.point.param) {
                     break BranchEnd::LeftWindow;
                 }
+                // An orbit below the end amplitude right after a much larger one: the step
+                // jumped past the approach to the Hopf point; go back with a quarter of it.
+                if orbit.ptp() < options.min_ptp
+                    && last_ptp > 4.0 * options.min_ptp
+                    && step > options.ds_min
+                {
+                    ds = (step * 0.25).max(options.ds_min);
+                    continue;
+                }
                 let next_tangent = null_tangent(flow, &next, &scales, &tangent)?;
-                let orbit = Orbit::of(flow, &next)?;
                 let chord = scaled_distance(&u, &next.point.to_vector(), &scales);
                 let arclength = points.last().map_or(0.0, |p| p.arclength) + chord;
                 points.push(BranchPoint {
@@ -155,11 +169,21 @@ pub fn follow_branch<F: Flow>(
                     3 | 4 => ds,
                     _ => (ds * 0.7).max(options.ds_min),
                 };
+                // Towards a Hopf point the amplitude falls ever faster along the arclength:
+                // halve the step whenever it has more than halved, to resolve the end.
+                let ptp = points.last().expect("just pushed").orbit.ptp();
+                if ptp < 0.5 * last_ptp {
+                    ds = (step * 0.5).max(options.ds_min);
+                }
                 current = next;
                 tangent = next_tangent;
-                if points.last().expect("just pushed").orbit.ptp() < options.min_ptp {
+                if ptp < options.min_ptp {
                     break BranchEnd::Hopf;
                 }
+            }
+            // Next to the Hopf point the corrector may slide onto the stationary solution.
+            Err(OrbitError::Stationary { .. }) if last_ptp <= 4.0 * options.min_ptp => {
+                break BranchEnd::Hopf;
             }
             Err(err) => {
                 if step <= options.ds_min {
@@ -171,7 +195,7 @@ pub fn follow_branch<F: Flow>(
     };
     let folds = folds(&points);
     let hopf = (end == BranchEnd::Hopf)
-        .then(|| hopf_estimate(&points))
+        .then(|| hopf_estimate(&points, options.min_ptp))
         .flatten();
     Ok(Branch {
         points,
@@ -252,8 +276,7 @@ fn hermite_extreme(a: &BranchPoint, b: &BranchPoint) -> f64 {
     };
     let t = roots
         .into_iter()
-        .filter(|t| (0.0..=1.0).contains(t))
-        .next()
+        .find(|t| (0.0..=1.0).contains(t))
         .unwrap_or(0.5);
     let (t2, t3) = (t * t, t * t * t);
     (2.0 * t3 - 3.0 * t2 + 1.0) * p0
@@ -262,12 +285,16 @@ fn hermite_extreme(a: &BranchPoint, b: &BranchPoint) -> f64 {
         + (t3 - t2) * m1
 }
 
-/// The Hopf point from the last two orbits of a branch shrinking into it: `ptp^2` is linear
-/// in the parameter near a Hopf point.
-fn hopf_estimate(points: &[BranchPoint]) -> Option<f64> {
-    let [.., a, b] = points else { return None };
+/// The Hopf point from the last two orbits of a branch shrinking into it that are still
+/// above `min_ptp` (the one below may have collapsed onto the stationary solution, which
+/// closes for any period): `ptp^2` is linear in the parameter near a Hopf point.
+fn hopf_estimate(points: &[BranchPoint], min_ptp: f64) -> Option<f64> {
+    let above: Vec<&BranchPoint> = points.iter().filter(|p| p.orbit.ptp() >= min_ptp).collect();
+    let [.., a, b] = above.as_slice() else {
+        return None;
+    };
     let (pa, pb) = (a.orbit.ptp().powi(2), b.orbit.ptp().powi(2));
-    if !(pa > pb) {
+    if pa <= pb || pa.is_nan() || pb.is_nan() {
         return None;
     }
     let (va, vb) = (a.orbit.param, b.orbit.param);

@@ -23,7 +23,7 @@ pub use branch::{follow_branch, Branch, BranchEnd, BranchOptions, BranchPoint};
 pub use flow::{integrate, run_on_pool, Flow, FlowRun, Section};
 pub use newton::{correct, Constraint, Converged, Linearization, NewtonOptions, Point};
 pub use orbit::{cycle_guess, solve_orbit, steps_for, Floquet, Orbit, TRIVIAL_TOLERANCE};
-pub use vehicle::VehicleFlow;
+pub use vehicle::{VehicleFlow, ORBIT_MAX_DT_S};
 
 /// Why an orbit could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

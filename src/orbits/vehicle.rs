@@ -21,7 +21,17 @@ pub struct VehicleFlow<'a> {
     pub backend: &'a dyn Backend,
     pub track: Track,
     pub step: StepRule,
+    /// Cap on the step [s] (see [`ORBIT_MAX_DT_S`]).
+    pub max_dt: f64,
 }
+
+/// The default cap on the orbits' step [s]. The contact tables are interpolated bilinearly
+/// (kinks in the vector field on their 0.1 mm grid), so the RK4 map's trivial multiplier
+/// departs from 1 roughly in proportion to the step. Measured at 58 and 60 m/s: 1.3e-3 and
+/// 1.7e-4 at 1e-4 s, 1.1e-4 and 9e-6 at 5e-5 s, 1.5e-5 and 1.4e-4 at 2.5e-5 s (at the
+/// dynamics' 5e-4 s, ~2e-3); the other multipliers move by < 3e-4 and p-t-p and period by
+/// < 1e-5 between these steps.
+pub const ORBIT_MAX_DT_S: f64 = 5e-5;
 
 impl VehicleFlow<'_> {
     /// The case of one trajectory.
@@ -74,7 +84,7 @@ impl Flow for VehicleFlow<'_> {
     }
 
     fn max_step(&self, param: f64) -> f64 {
-        self.step.dt_at(param)
+        self.step.dt_at(param).min(self.max_dt)
     }
 
     fn scales(&self) -> Vec<f64> {

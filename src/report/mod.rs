@@ -3,6 +3,7 @@
 
 pub mod bifurcation;
 pub mod critical;
+pub mod orbits;
 pub mod svg;
 pub mod tables;
 
