@@ -196,7 +196,7 @@ pub fn run(args: &OrbitsArgs) -> anyhow::Result<()> {
     let flow = VehicleFlow {
         simulation: &sim,
         backend: &*backend,
-        track: track.clone(),
+        track,
         step,
         max_dt: args.max_dt,
     };
