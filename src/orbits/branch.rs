@@ -7,7 +7,10 @@
 //! continuation passes folds (where `dp/ds` changes sign: a saddle-node of cycles, one
 //! multiplier through +1) without noticing them. The step grows after easy corrections,
 //! shrinks after hard ones and is halved after a failure down to `ds_min`, and never moves
-//! the parameter by more than `max_param_step`.
+//! the parameter by more than `max_param_step`. The corrector starts as a chord method on
+//! the previous orbit's linearisation (one run per Newton step); the step grows by 1.5
+//! when that sufficed within 4 steps (one batch, at the converged orbit), is kept when one
+//! more linearisation was needed and shrinks by 0.7 beyond.
 //!
 //! The branch ends when the parameter leaves its window, when the orbit's amplitude falls
 //! below `min_ptp` (the orbit shrinks into the stationary solution at a Hopf point,
@@ -105,6 +108,7 @@ pub fn follow_branch<F: Flow>(
         steps,
         Constraint::FixedParam,
         true,
+        None,
         &options.newton,
     )?;
     let scales = unknown_scales(flow, first.point.period);
@@ -138,7 +142,8 @@ pub fn follow_branch<F: Flow>(
             period_scale: scales[n],
         };
         let last_ptp = points.last().expect("the first point").orbit.ptp();
-        let outcome = correct(flow, &guess, steps, constraint, true, &options.newton)
+        let chord = Some(&current.linearization);
+        let outcome = correct(flow, &guess, steps, constraint, true, chord, &options.newton)
             .and_then(|next| Ok((Orbit::of(flow, &next)?, next)));
         match outcome {
             Ok((orbit, next)) => {
@@ -164,9 +169,9 @@ pub fn follow_branch<F: Flow>(
                     dparam_ds: next_tangent[n + 1] * scales[n + 1],
                 });
                 on_point(points.last().expect("just pushed"));
-                ds = match next.iterations {
-                    0..=2 => (ds * 1.5).min(options.ds_max),
-                    3 | 4 => ds,
+                ds = match (next.jacobians, next.iterations) {
+                    (1, 0..=4) => (ds * 1.5).min(options.ds_max),
+                    (1, _) | (2, _) => ds,
                     _ => (ds * 0.7).max(options.ds_min),
                 };
                 // Towards a Hopf point the amplitude falls ever faster along the arclength:

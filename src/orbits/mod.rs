@@ -21,7 +21,7 @@ mod vehicle;
 
 pub use branch::{follow_branch, Branch, BranchEnd, BranchOptions, BranchPoint};
 pub use flow::{integrate, run_on_pool, Flow, FlowRun, Section};
-pub use newton::{correct, Constraint, Converged, Linearization, NewtonOptions, Point};
+pub use newton::{correct, linearize, Constraint, Converged, Linearization, NewtonOptions, Point};
 pub use orbit::{cycle_guess, solve_orbit, steps_for, Floquet, Orbit, TRIVIAL_TOLERANCE};
 pub use vehicle::{VehicleFlow, ORBIT_MAX_DT_S};
 

@@ -110,7 +110,10 @@ pub struct Converged {
     /// RK4 steps per period used throughout.
     pub steps: u64,
     pub linearization: Linearization,
+    /// Newton steps taken.
     pub iterations: usize,
+    /// Linearisations computed (batches of perturbed runs), the converged point's included.
+    pub jacobians: usize,
     /// Scaled residual at the converged point.
     pub residual: f64,
 }
@@ -125,12 +128,19 @@ pub fn unknown_scales<F: Flow>(flow: &F, period_scale: f64) -> Vec<f64> {
 
 /// Solves the orbit equations from `guess` with `steps` RK4 steps per period; with
 /// `param_column`, the linearisation includes `dphi/dp`.
+///
+/// Without `chord`, Newton's method with a fresh linearisation at every step. With it, the
+/// steps start from that linearisation (the previous orbit's, in continuation: a chord
+/// method, one run per step instead of a batch) and keep the one in use while each step at
+/// least halves the residual; a fresh one is taken when a step does not. The converged
+/// point always gets its own linearisation (multipliers, tangent).
 pub fn correct<F: Flow>(
     flow: &F,
     guess: &Point,
     steps: u64,
     constraint: Constraint<'_>,
     param_column: bool,
+    chord: Option<&Linearization>,
     options: &NewtonOptions,
 ) -> Result<Converged, OrbitError> {
     let n = flow.dim();
@@ -150,23 +160,48 @@ pub fn correct<F: Flow>(
     let mut end = run_one(flow, &point, steps)?;
     let mut residual = residual_vector(flow, &point, &end, constraint, &scales);
     let mut norm = scaled_norm(&residual, &scales, section);
-    for iteration in 0..=options.max_iterations {
-        let linearization = linearize(flow, &point, &end, steps, param_column, options)?;
+    // The linearisation in use, and whether it was taken at the current point.
+    let mut jacobian: Option<(Linearization, bool)> = chord.map(|l| (l.clone(), false));
+    let mut jacobians = 0;
+    let mut iteration = 0;
+    loop {
         if norm < options.tolerance {
+            let linearization = match jacobian {
+                Some((l, true)) => l,
+                _ => {
+                    jacobians += 1;
+                    linearize(flow, &point, &end, steps, param_column, options)?
+                }
+            };
             return Ok(Converged {
                 point,
                 steps,
                 linearization,
                 iterations: iteration,
+                jacobians,
                 residual: norm,
             });
         }
         if iteration == options.max_iterations {
-            break;
+            return Err(OrbitError::NoConvergence {
+                param: point.param,
+                iterations: options.max_iterations,
+                residual: norm,
+            });
         }
-        let jacobian = full_jacobian(flow, &linearization, constraint, &scales);
+        let (linearization, fresh) = match jacobian.take() {
+            Some(j) => j,
+            None => {
+                jacobians += 1;
+                (
+                    linearize(flow, &point, &end, steps, param_column, options)?,
+                    true,
+                )
+            }
+        };
+        let matrix = full_jacobian(flow, &linearization, constraint, &scales);
         let rhs = DVector::from_iterator(n + 2, residual.iter().map(|r| -r));
-        let delta = jacobian
+        let delta = matrix
             .lu()
             .solve(&rhs)
             .filter(|d| d.iter().all(|v| v.is_finite()))
@@ -174,42 +209,64 @@ pub fn correct<F: Flow>(
                 param: point.param,
                 iteration,
             })?;
-        let u = point.to_vector();
-        let mut accepted = None;
-        let mut lambda = 1.0;
-        for _ in 0..=options.max_halvings {
-            let trial = Point::from_vector(
-                &u.iter()
-                    .zip(delta.iter())
-                    .map(|(a, d)| a + lambda * d)
-                    .collect::<Vec<_>>(),
-            );
-            if trial.period > 0.0 {
-                if let Ok(trial_end) = run_one(flow, &trial, steps) {
-                    let r = residual_vector(flow, &trial, &trial_end, constraint, &scales);
-                    let trial_norm = scaled_norm(&r, &scales, section);
-                    if trial_norm < norm {
-                        accepted = Some((trial, trial_end, r, trial_norm));
-                        break;
-                    }
+        let accepted = damped_step(flow, &point, &delta, steps, constraint, &scales, norm, options);
+        iteration += 1;
+        match accepted {
+            Some((trial, trial_end, r, trial_norm)) => {
+                // Without a chord every step takes a fresh linearisation; with one, a step
+                // that does not halve the residual asks for a fresh one next.
+                let keep = chord.is_some() && trial_norm < 0.5 * norm;
+                (point, end, residual, norm) = (trial, trial_end, r, trial_norm);
+                jacobian = keep.then_some((linearization, false));
+            }
+            // A stale linearisation may be the reason: retry with a fresh one.
+            None if !fresh => jacobian = None,
+            None => {
+                return Err(OrbitError::NoDecrease {
+                    param: point.param,
+                    iteration,
+                    residual: norm,
+                })
+            }
+        }
+    }
+}
+
+/// The Newton step `delta` from `point`, halved until the scaled residual falls below
+/// `norm` (at most `max_halvings` times): the new point, its end state, residual and norm.
+#[allow(clippy::too_many_arguments)]
+fn damped_step<F: Flow>(
+    flow: &F,
+    point: &Point,
+    delta: &DVector<f64>,
+    steps: u64,
+    constraint: Constraint<'_>,
+    scales: &[f64],
+    norm: f64,
+    options: &NewtonOptions,
+) -> Option<(Point, Vec<f64>, Vec<f64>, f64)> {
+    let section = flow.section().index;
+    let u = point.to_vector();
+    let mut lambda = 1.0;
+    for _ in 0..=options.max_halvings {
+        let trial = Point::from_vector(
+            &u.iter()
+                .zip(delta.iter())
+                .map(|(a, d)| a + lambda * d)
+                .collect::<Vec<_>>(),
+        );
+        if trial.period > 0.0 {
+            if let Ok(trial_end) = run_one(flow, &trial, steps) {
+                let r = residual_vector(flow, &trial, &trial_end, constraint, scales);
+                let trial_norm = scaled_norm(&r, scales, section);
+                if trial_norm < norm {
+                    return Some((trial, trial_end, r, trial_norm));
                 }
             }
-            lambda *= 0.5;
         }
-        let Some((trial, trial_end, r, trial_norm)) = accepted else {
-            return Err(OrbitError::NoDecrease {
-                param: point.param,
-                iteration,
-                residual: norm,
-            });
-        };
-        (point, end, residual, norm) = (trial, trial_end, r, trial_norm);
+        lambda *= 0.5;
     }
-    Err(OrbitError::NoConvergence {
-        param: point.param,
-        iterations: options.max_iterations,
-        residual: norm,
-    })
+    None
 }
 
 /// The end state of the base run of `point`.
@@ -268,7 +325,7 @@ fn scaled_norm(residual: &[f64], scales: &[f64], section: usize) -> f64 {
 
 /// The flow linearised about `point` (base run ending at `end`): one batch of the `n`
 /// state-perturbed runs and, with `param_column`, the parameter-perturbed one.
-fn linearize<F: Flow>(
+pub fn linearize<F: Flow>(
     flow: &F,
     point: &Point,
     end: &[f64],

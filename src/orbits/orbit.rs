@@ -147,7 +147,15 @@ pub fn solve_orbit<F: Flow>(
     options: &NewtonOptions,
 ) -> Result<Orbit, OrbitError> {
     let steps = steps_for(flow, guess.period, guess.param);
-    let converged = correct(flow, guess, steps, Constraint::FixedParam, false, options)?;
+    let converged = correct(
+        flow,
+        guess,
+        steps,
+        Constraint::FixedParam,
+        false,
+        None,
+        options,
+    )?;
     Orbit::of(flow, &converged)
 }
 

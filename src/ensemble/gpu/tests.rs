@@ -786,3 +786,4 @@ mod series {
 }
 
 mod extremes;
+mod orbits;
