@@ -103,7 +103,7 @@ impl WheelSide {
 
 /// A profile sampled on a uniform grid with value and slope, evaluated by cubic Hermite
 /// interpolation (O(1) lookup, smooth enough for a gap minimisation).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SampledCurve {
     pub start: f64,
     pub step: f64,
@@ -178,7 +178,7 @@ pub const SAMPLE_STEP: f64 = 2.0e-5;
 /// A rail positioned in its own mirrored frame: inclined about its profile origin, lateral
 /// coordinate `s` measured from the track centre line outwards (so the gauge point is at
 /// `s = gauge / 2`).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PlacedRail {
     pub curve: SampledCurve,
     /// Lateral position of the rail profile's own origin in the outward frame [m].
@@ -189,7 +189,7 @@ pub struct PlacedRail {
 
 /// A wheel placed on the axle: profile coordinate `s` (field side positive) sits at axle
 /// distance `offset + s` from the wheelset centre; radius `r0 - w(s)`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PlacedWheel {
     pub curve: SampledCurve,
     pub offset: f64,
@@ -270,6 +270,13 @@ impl ContactPair {
             WheelSide::Left => &self.left_rail,
             WheelSide::Right => &self.right_rail,
         }
+    }
+
+    /// True when the right wheel and rail are exactly the left ones (profiles, placement,
+    /// radius): the contact at (−y_rel, −yaw) is then the mirror image of the one at
+    /// (y_rel, yaw) (see `geometry::mirror`).
+    pub fn is_mirror_symmetric(&self) -> bool {
+        self.left_wheel == self.right_wheel && self.left_rail == self.right_rail
     }
 }
 

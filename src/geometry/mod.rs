@@ -19,6 +19,7 @@
 pub mod conicity;
 pub mod elastic;
 pub mod layout;
+mod mirror;
 pub mod search;
 pub mod tables;
 

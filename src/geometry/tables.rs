@@ -4,6 +4,7 @@
 
 use super::elastic::{elastic_wheelset, ElasticSettings, ElasticWheel};
 use super::layout::ContactPair;
+use super::mirror::Mirror;
 use super::search::{ContactSolution, GeometryError, WheelContact};
 use crate::error::InputError;
 use rayon::prelude::*;
@@ -122,13 +123,61 @@ pub struct ContactTables {
 
 impl ContactTables {
     /// Solves the contact at every grid point (yaw rows in parallel, each row marching out
-    /// from the centre so that every roll iteration starts from its neighbour's solution).
+    /// from the centre so that every roll iteration starts from its neighbour's solution;
+    /// for a mirror-symmetric pair and grid only the half y_rel >= 0, the rest mirrored, see
+    /// [`super::mirror`]).
     pub fn build(pair: &ContactPair, grid: &TableGrid) -> Result<ContactTables, GeometryError> {
+        let mirror = Mirror::of(pair, grid);
+        let mut tables = ContactTables::solve_rows(pair, grid, mirror)?;
+        if let Some(m) = mirror {
+            m.fill(&mut tables.entries);
+        }
+        Ok(tables)
+    }
+
+    /// The rigid tables plus, at every entry, the elastic contact of both wheels under
+    /// `settings.wheel_load` (Kik–Piotrowski, see [`super::elastic`]; mirrored like the
+    /// rigid entries).
+    pub fn build_elastic(
+        pair: &ContactPair,
+        grid: &TableGrid,
+        settings: &ElasticSettings,
+    ) -> Result<ContactTables, GeometryError> {
+        let mirror = Mirror::of(pair, grid);
+        let mut tables = ContactTables::solve_rows(pair, grid, mirror)?;
+        let y_count = grid.y_count;
+        let elastic: Result<Vec<Option<[ElasticWheel; 2]>>, GeometryError> = tables
+            .entries
+            .par_iter()
+            .enumerate()
+            .map(|(n, e)| {
+                if mirror.is_some_and(|m| m.is_mirrored(n)) {
+                    return Ok(None);
+                }
+                let (k, i) = (n / y_count, n % y_count);
+                elastic_wheelset(pair, &e.contact, grid.y(i), grid.yaws[k], settings).map(Some)
+            })
+            .collect();
+        for (entry, wheels) in tables.entries.iter_mut().zip(elastic?) {
+            entry.elastic = wheels;
+        }
+        if let Some(m) = mirror {
+            m.fill(&mut tables.entries);
+        }
+        Ok(tables)
+    }
+
+    /// The rigid entries, those `mirror` fills left at their default.
+    fn solve_rows(
+        pair: &ContactPair,
+        grid: &TableGrid,
+        mirror: Option<Mirror>,
+    ) -> Result<ContactTables, GeometryError> {
         let centre = pair.solve(0.0, 0.0, 0.0)?;
         let rows: Result<Vec<Vec<TableEntry>>, GeometryError> = grid
             .yaws
             .par_iter()
-            .map(|&yaw| build_row(pair, grid, yaw, centre.axle_height))
+            .map(|&yaw| build_row(pair, grid, yaw, centre.axle_height, mirror.is_some()))
             .collect();
         Ok(ContactTables {
             grid: grid.clone(),
@@ -136,30 +185,6 @@ impl ContactTables {
             rail_name: pair.rail_name.clone(),
             entries: rows?.into_iter().flatten().collect(),
         })
-    }
-
-    /// The rigid tables plus, at every entry, the elastic contact of both wheels under
-    /// `settings.wheel_load` (Kik–Piotrowski, see [`super::elastic`]).
-    pub fn build_elastic(
-        pair: &ContactPair,
-        grid: &TableGrid,
-        settings: &ElasticSettings,
-    ) -> Result<ContactTables, GeometryError> {
-        let mut tables = ContactTables::build(pair, grid)?;
-        let y_count = grid.y_count;
-        let elastic: Result<Vec<[ElasticWheel; 2]>, GeometryError> = tables
-            .entries
-            .par_iter()
-            .enumerate()
-            .map(|(n, e)| {
-                let (k, i) = (n / y_count, n % y_count);
-                elastic_wheelset(pair, &e.contact, grid.y(i), grid.yaws[k], settings)
-            })
-            .collect();
-        for (entry, wheels) in tables.entries.iter_mut().zip(elastic?) {
-            entry.elastic = Some(wheels);
-        }
-        Ok(tables)
     }
 
     /// True when the entries carry the elastic contact.
@@ -214,11 +239,13 @@ impl ContactTables {
     }
 }
 
+/// One yaw row, marching out from the centre (only towards y_rel > 0 when `half`).
 fn build_row(
     pair: &ContactPair,
     grid: &TableGrid,
     yaw: f64,
     centre_height: f64,
+    half: bool,
 ) -> Result<Vec<TableEntry>, GeometryError> {
     let mut row = vec![TableEntry::default(); grid.y_count];
     let centre = ((0.0 - grid.y_min) / grid.y_step)
@@ -226,7 +253,11 @@ fn build_row(
         .clamp(0.0, (grid.y_count - 1) as f64) as usize;
     for order in [
         (centre..grid.y_count).collect::<Vec<_>>(),
-        (0..centre).rev().collect(),
+        if half {
+            Vec::new()
+        } else {
+            (0..centre).rev().collect()
+        },
     ] {
         let mut roll = if order.first() == Some(&centre) {
             0.0
