@@ -110,25 +110,38 @@ pub struct SampledCurve {
     pub z: Vec<f64>,
     pub dz: Vec<f64>,
     pub d2z: Vec<f64>,
+    /// Per interval what [`Self::eval`] reads: `[z0, h dz0, z1, h dz1]` (one load, one
+    /// bounds check per evaluation; the contact search's innermost operation).
+    cells: Vec<[f64; 4]>,
+    inv_step: f64,
 }
 
 impl SampledCurve {
     fn from_spline(spline: &Spline, start: f64, end: f64, step: f64) -> SampledCurve {
         let n = ((end - start) / step).floor() as usize + 1;
-        let mut curve = SampledCurve {
-            start,
-            step,
-            z: Vec::with_capacity(n),
-            dz: Vec::with_capacity(n),
-            d2z: Vec::with_capacity(n),
-        };
+        let (mut z, mut dz, mut d2z) = (
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+        );
         for i in 0..n {
             let p = spline.eval(start + i as f64 * step);
-            curve.z.push(p.z);
-            curve.dz.push(p.dz);
-            curve.d2z.push(p.d2z);
+            z.push(p.z);
+            dz.push(p.dz);
+            d2z.push(p.d2z);
         }
-        curve
+        let cells = (0..n - 1)
+            .map(|i| [z[i], dz[i] * step, z[i + 1], dz[i + 1] * step])
+            .collect();
+        SampledCurve {
+            start,
+            step,
+            z,
+            dz,
+            d2z,
+            cells,
+            inv_step: 1.0 / step,
+        }
     }
 
     /// Lateral end of the sampled range.
@@ -136,19 +149,30 @@ impl SampledCurve {
         self.start + (self.z.len() - 1) as f64 * self.step
     }
 
+    /// Position of sample `i`.
+    pub fn position(&self, i: usize) -> f64 {
+        self.start + i as f64 * self.step
+    }
+
     /// True when `t` lies inside the sampled range.
     pub fn contains(&self, t: f64) -> bool {
         t >= self.start && t <= self.end()
     }
 
+    /// Interval index and fraction within it of `t` (clamped to the range).
+    #[inline]
+    fn locate(&self, t: f64) -> (usize, f64) {
+        let last = self.cells.len();
+        let u = ((t - self.start) * self.inv_step).clamp(0.0, last as f64);
+        let i = (u as usize).min(last - 1);
+        (i, u - i as f64)
+    }
+
     /// Value and slope at `t` (clamped to the range).
     #[inline]
     pub fn eval(&self, t: f64) -> (f64, f64) {
-        let u = ((t - self.start) / self.step).clamp(0.0, (self.z.len() - 1) as f64);
-        let i = (u as usize).min(self.z.len() - 2);
-        let f = u - i as f64;
-        let h = self.step;
-        let (z0, z1, m0, m1) = (self.z[i], self.z[i + 1], self.dz[i] * h, self.dz[i + 1] * h);
+        let (i, f) = self.locate(t);
+        let [z0, m0, z1, m1] = self.cells[i];
         let f2 = f * f;
         let f3 = f2 * f;
         let z = (2.0 * f3 - 3.0 * f2 + 1.0) * z0
@@ -159,15 +183,13 @@ impl SampledCurve {
             + (3.0 * f2 - 4.0 * f + 1.0) * m0
             + (-6.0 * f2 + 6.0 * f) * z1
             + (3.0 * f2 - 2.0 * f) * m1)
-            / h;
+            * self.inv_step;
         (z, dz)
     }
 
     /// Second derivative at `t` (linear between samples).
     pub fn second_derivative(&self, t: f64) -> f64 {
-        let u = ((t - self.start) / self.step).clamp(0.0, (self.z.len() - 1) as f64);
-        let i = (u as usize).min(self.z.len() - 2);
-        let f = u - i as f64;
+        let (i, f) = self.locate(t);
         self.d2z[i] * (1.0 - f) + self.d2z[i + 1] * f
     }
 }
@@ -185,6 +207,15 @@ pub struct PlacedRail {
     pub origin_s: f64,
     /// Applied inclination [rad].
     pub inclination: f64,
+    /// Its sine and cosine.
+    inclination_sin_cos: (f64, f64),
+}
+
+impl PlacedRail {
+    /// Sine and cosine of the applied inclination.
+    pub fn inclination_sin_cos(&self) -> (f64, f64) {
+        self.inclination_sin_cos
+    }
 }
 
 /// A wheel placed on the axle: profile coordinate `s` (field side positive) sits at axle
@@ -327,6 +358,7 @@ fn place_rail(rail: &Profile, layout: &TrackLayout) -> Result<PlacedRail, InputE
         curve,
         origin_s,
         inclination: alpha,
+        inclination_sin_cos: alpha.sin_cos(),
     })
 }
 
