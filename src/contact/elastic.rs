@@ -18,6 +18,7 @@
 //! the `1/r` kernel are ours.)
 
 use super::hertz::Material;
+use super::strip_kernel::strip_kernel;
 
 /// Kik and Piotrowski's reduction of the rigid penetration to the virtual one.
 pub const VIRTUAL_PENETRATION: f64 = 0.55;
@@ -87,148 +88,125 @@ impl PatchLoad {
     }
 }
 
-/// The patches under a rigid vertical approach `approach` [m] (each run of interpenetrating
-/// strips one patch); strips must be ordered along the profile.
-pub fn patches_at(strips: &[Strip], approach: f64, material: Material) -> Vec<PatchLoad> {
-    let mut out = Vec::new();
+/// The runs of strips interpenetrating at `approach` (each run one patch), as index
+/// ranges into `strips`.
+fn runs(strips: &[Strip], approach: f64) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
     let mut k = 0;
-    while k < strips.len() {
-        if strips[k].gap >= approach {
+    std::iter::from_fn(move || {
+        while k < strips.len() && strips[k].gap >= approach {
             k += 1;
-            continue;
         }
         let first = k;
         while k < strips.len() && strips[k].gap < approach {
             k += 1;
         }
-        out.push(patch(&strips[first..k], first, approach, material));
-    }
-    out
+        (k > first).then_some(first..k)
+    })
 }
 
-/// One run of interpenetrating strips.
-fn patch(run: &[Strip], first: usize, approach: f64, material: Material) -> PatchLoad {
-    let pen: Vec<f64> = run
-        .iter()
-        .map(|s| (approach - s.gap) * s.cos_angle)
-        .collect();
-    let (centre, delta) =
-        pen.iter()
-            .copied()
+/// The patches under a rigid vertical approach `approach` [m] (each run of interpenetrating
+/// strips one patch); strips must be ordered along the profile.
+pub fn patches_at(strips: &[Strip], approach: f64, material: Material) -> Vec<PatchLoad> {
+    runs(strips, approach)
+        .map(|r| patch(&strips[r.clone()], r.start, approach, material))
+        .collect()
+}
+
+/// Vertical force of all patches at `approach` [N]: what [`patches_at`] gives summed, with
+/// nothing stored per strip (the secant of [`carry_load`] needs only this).
+fn vertical_force(strips: &[Strip], approach: f64, material: Material) -> f64 {
+    runs(strips, approach)
+        .map(|r| RunForce::of(&strips[r], approach, material).vertical)
+        .sum()
+}
+
+/// What one run of interpenetrating strips carries.
+struct RunForce {
+    /// Largest normal penetration δ [m].
+    delta: f64,
+    /// Depth of the virtual region's edge below the largest penetration, `(1 − ε) δ` [m].
+    cut: f64,
+    /// `A` of the force formula [m³] (the sum of the strip weights).
+    area_integral: f64,
+    normal_force: f64,
+    /// Vertical component of the force [N].
+    vertical: f64,
+}
+
+/// Normal penetration of a strip under the approach [m].
+fn penetration(strip: &Strip, approach: f64) -> f64 {
+    (approach - strip.gap) * strip.cos_angle
+}
+
+/// A strip's half-length `x_l` [m] and weight `(π/2) x_l² w` [m³].
+fn half_length_and_weight(strip: &Strip, pen: f64, cut: f64) -> (f64, f64) {
+    let l = (2.0 * (pen - cut).max(0.0) / strip.curv_x).sqrt();
+    (l, 0.5 * std::f64::consts::PI * l * l * strip.width)
+}
+
+impl RunForce {
+    /// `N = π E* δ A / D`, `A` the sum of the strip weights and `D` of the strip kernels
+    /// at the point of largest penetration (one pass, nothing stored).
+    fn of(run: &[Strip], approach: f64, material: Material) -> RunForce {
+        let (centre, delta) = run
+            .iter()
+            .map(|s| penetration(s, approach))
             .enumerate()
             .fold((0, 0.0), |b, c| if c.1 > b.1 { c } else { b });
-    let cut = (1.0 - VIRTUAL_PENETRATION) * delta;
-    let half_length: Vec<f64> = run
+        let cut = (1.0 - VIRTUAL_PENETRATION) * delta;
+        let s0 = run[centre].s;
+        let (mut area_integral, mut weighted_cos, mut kernel) = (0.0, 0.0, 0.0);
+        for s in run {
+            let (l, w) = half_length_and_weight(s, penetration(s, approach), cut);
+            area_integral += w;
+            weighted_cos += w * s.cos_angle;
+            if l > 0.0 {
+                kernel += strip_kernel(l, s.s - s0, s.width);
+            }
+        }
+        let normal_force = if kernel > 0.0 && delta > 0.0 {
+            std::f64::consts::PI * material.contact_modulus() * delta * area_integral / kernel
+        } else {
+            0.0
+        };
+        let vertical = if area_integral > 0.0 {
+            normal_force * weighted_cos / area_integral
+        } else {
+            0.0
+        };
+        RunForce {
+            delta,
+            cut,
+            area_integral,
+            normal_force,
+            vertical,
+        }
+    }
+}
+
+/// One run of interpenetrating strips, strip by strip.
+fn patch(run: &[Strip], first: usize, approach: f64, material: Material) -> PatchLoad {
+    let force = RunForce::of(run, approach, material);
+    let (half_length, loads) = run
         .iter()
-        .zip(&pen)
-        .map(|(s, p)| (2.0 * (p - cut).max(0.0) / s.curv_x).sqrt())
-        .collect();
-    // A = sum of (π/2) x_l² w; D = sum of the strip integrals of sqrt(x_l² − x²)/r.
-    let weights: Vec<f64> = run
-        .iter()
-        .zip(&half_length)
-        .map(|(s, l)| 0.5 * std::f64::consts::PI * l * l * s.width)
-        .collect();
-    let area_integral: f64 = weights.iter().sum();
-    let s0 = run[centre].s;
-    let kernel: f64 = run
-        .iter()
-        .zip(&half_length)
-        .filter(|(_, &l)| l > 0.0)
-        .map(|(s, &l)| strip_kernel(l, s.s - s0, s.width))
-        .sum();
-    let normal_force = if kernel > 0.0 && delta > 0.0 {
-        std::f64::consts::PI * material.contact_modulus() * delta * area_integral / kernel
-    } else {
-        0.0
-    };
-    let loads = weights
-        .iter()
-        .map(|w| {
-            if area_integral > 0.0 {
-                normal_force * w / area_integral
+        .map(|s| {
+            let (l, w) = half_length_and_weight(s, penetration(s, approach), force.cut);
+            let load = if force.area_integral > 0.0 {
+                force.normal_force * w / force.area_integral
             } else {
                 0.0
-            }
+            };
+            (l, load)
         })
-        .collect();
+        .unzip();
     PatchLoad {
         first,
         loads,
         half_length,
-        penetration: delta,
-        normal_force,
+        penetration: force.delta,
+        normal_force: force.normal_force,
     }
 }
-
-/// `∫_{s−w/2}^{s+w/2} ∫_{−L}^{L} sqrt(L² − x²) / sqrt(x² + t²) dx dt`: the strip's share of
-/// the displacement kernel at lateral distance `s` from the point where it is evaluated.
-/// Split as `L / r` (integrated in closed form over the strip, finite even through the
-/// singular point) plus the bounded rest `(sqrt(L² − x²) − L) / r` (midpoint in `t`,
-/// Gauss–Legendre in `x = L sin θ`).
-fn strip_kernel(l: f64, s: f64, w: f64) -> f64 {
-    let singular =
-        2.0 * l * (asinh_antiderivative(l, s + 0.5 * w) - asinh_antiderivative(l, s - 0.5 * w));
-    singular + w * l * bounded_rest(s.abs() / l)
-}
-
-/// Odd antiderivative of `asinh(L / |t|)`: `t asinh(L/|t|) + L asinh(t/L)`.
-fn asinh_antiderivative(l: f64, t: f64) -> f64 {
-    if t == 0.0 {
-        return 0.0;
-    }
-    let at = t.abs();
-    t.signum() * (at * asinh_positive(l / at) + l * asinh_positive(at / l))
-}
-
-/// `asinh(x)` for `x > 0` as `ln(x + sqrt(x² + 1))` (cheaper than the library's careful
-/// version; relative error ~1e-15 for the ratios met here, 1e-4…1e4).
-fn asinh_positive(x: f64) -> f64 {
-    (x + (x * x + 1.0).sqrt()).ln()
-}
-
-/// `∫_{−π/2}^{π/2} (cos²θ − cos θ) / sqrt(sin²θ + σ²) dθ` (16-point Gauss–Legendre on each
-/// half; the integrand is bounded and even).
-fn bounded_rest(sigma: f64) -> f64 {
-    let sigma2 = sigma * sigma;
-    half_angle_rule()
-        .iter()
-        .map(|&(w, sn2, numerator)| w * numerator / (sn2 + sigma2).sqrt())
-        .sum()
-}
-
-/// The rule of [`bounded_rest`] on θ ∈ [0, π/2], doubled for the even integrand: per node
-/// the weight, sin²θ and cos²θ − cos θ (computed once).
-fn half_angle_rule() -> &'static [(f64, f64, f64); 16] {
-    static RULE: std::sync::OnceLock<[(f64, f64, f64); 16]> = std::sync::OnceLock::new();
-    RULE.get_or_init(|| {
-        let half = 0.25 * std::f64::consts::PI;
-        GAUSS_16.map(|(x, w)| {
-            let (sn, c) = (half * (1.0 + x)).sin_cos();
-            (2.0 * half * w, sn * sn, c * c - c)
-        })
-    })
-}
-
-/// Gauss–Legendre nodes and weights on [−1, 1], 16 points.
-const GAUSS_16: [(f64, f64); 16] = [
-    (-0.989_400_934_991_649_9, 0.027_152_459_411_754_1),
-    (-0.944_575_023_073_232_6, 0.062_253_523_938_647_9),
-    (-0.865_631_202_387_831_7, 0.095_158_511_682_492_8),
-    (-0.755_404_408_355_003, 0.124_628_971_255_533_9),
-    (-0.617_876_244_402_643_7, 0.149_595_988_816_576_7),
-    (-0.458_016_777_657_227_4, 0.169_156_519_395_002_5),
-    (-0.281_603_550_779_258_9, 0.182_603_415_044_923_6),
-    (-0.095_012_509_837_637_4, 0.189_450_610_455_068_5),
-    (0.095_012_509_837_637_4, 0.189_450_610_455_068_5),
-    (0.281_603_550_779_258_9, 0.182_603_415_044_923_6),
-    (0.458_016_777_657_227_4, 0.169_156_519_395_002_5),
-    (0.617_876_244_402_643_7, 0.149_595_988_816_576_7),
-    (0.755_404_408_355_003, 0.124_628_971_255_533_9),
-    (0.865_631_202_387_831_7, 0.095_158_511_682_492_8),
-    (0.944_575_023_073_232_6, 0.062_253_523_938_647_9),
-    (0.989_400_934_991_649_9, 0.027_152_459_411_754_1),
-];
 
 /// Strips over ±`half_width` [m] in steps `step` of a Hertzian gap: normal gap `s² / (2 R)`
 /// across (`lateral_radius` R), contact angle with cosine `cos_angle`, longitudinal relative
@@ -285,26 +263,28 @@ pub fn carry_load(
     if !(vertical_load.is_finite() && vertical_load > 0.0) {
         return Err(ElasticError::BadLoad(vertical_load));
     }
-    let carried = |d: f64| -> (Vec<PatchLoad>, f64) {
-        let patches = patches_at(strips, d, material);
-        let v = patches.iter().map(|p| p.vertical(strips)).sum();
-        (patches, v)
+    let too_deep = ElasticError::TooDeep {
+        load: vertical_load,
+        max_approach,
     };
+    // The bracket's upper end is only checked to carry the load if the iteration ends on it
+    // (the force grows with the approach, so then no approach up to it carries the load).
     let (mut lo, mut hi) = (1e-12_f64, max_approach);
-    if carried(hi).1 < vertical_load {
-        return Err(ElasticError::TooDeep {
-            load: vertical_load,
-            max_approach,
-        });
-    }
     let target = vertical_load.ln();
     let mut d = 1e-4_f64.min(0.5 * max_approach);
     let mut previous: Option<(f64, f64)> = None;
     for _ in 0..200 {
-        let (mut patches, v) = carried(d);
+        let v = vertical_force(strips, d, material);
         let residual = if v > 0.0 { v.ln() - target } else { -1e3 };
         if residual.abs() < 1e-10 || hi / lo < 1.0 + 1e-12 {
+            if residual < 0.0
+                && hi == max_approach
+                && vertical_force(strips, max_approach, material) < vertical_load
+            {
+                return Err(too_deep);
+            }
             // Scale the loads so that they carry the load exactly.
+            let mut patches = patches_at(strips, d, material);
             let f = vertical_load / v;
             for p in &mut patches {
                 p.normal_force *= f;
@@ -338,10 +318,7 @@ pub fn carry_load(
             (lo * hi).sqrt()
         };
     }
-    Err(ElasticError::TooDeep {
-        load: vertical_load,
-        max_approach,
-    })
+    Err(too_deep)
 }
 
 #[cfg(test)]
@@ -350,22 +327,6 @@ mod tests {
 
     fn hertz_strips(r_y: f64, k_x: f64, step: f64, half: f64) -> Vec<Strip> {
         hertzian_strips(r_y, 1.0, k_x, step, half)
-    }
-
-    #[test]
-    fn strip_kernel_matches_direct_quadrature_off_the_singularity() {
-        // Far from the evaluation point the strip integral is ≈ w ∫ sqrt(L²−x²)/sqrt(x²+s²) dx.
-        let (l, s, w) = (3e-3, 5e-3, 1e-5);
-        let n = 200_000;
-        let direct: f64 = (0..n)
-            .map(|k| {
-                let x = -l + (k as f64 + 0.5) * 2.0 * l / n as f64;
-                (l * l - x * x).sqrt() / (x * x + s * s).sqrt() * 2.0 * l / n as f64
-            })
-            .sum::<f64>()
-            * w;
-        let ours = strip_kernel(l, s, w);
-        assert!((ours / direct - 1.0).abs() < 1e-5, "{ours} vs {direct}");
     }
 
     #[test]

@@ -30,6 +30,7 @@ pub mod fastsim;
 pub mod hertz;
 pub mod kalker;
 pub mod simplified;
+mod strip_kernel;
 
 /// Which normal-contact model the contact tables are built with.
 #[derive(
