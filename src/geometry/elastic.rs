@@ -140,7 +140,7 @@ fn strips_of(
                         s: 0.0,
                         width,
                         gap: s.gap - lowest,
-                        cos_angle: s.contact_angle.cos(),
+                        cos_angle: s.cos_angle,
                         curv_x: s.curv_x,
                     };
                     (width, strip)

@@ -121,24 +121,31 @@ impl Pose {
     }
 }
 
+/// The probe of the wheel slice at profile position `s` (the wheel profile's value and
+/// slope there `w`, `dw`).
 fn probe(
     wheel: &PlacedWheel,
     rail: &PlacedRail,
     side: WheelSide,
     pose: Pose,
     s: f64,
+    (w, dw): (f64, f64),
 ) -> Option<Probe> {
     let sigma = side.sign();
-    let (w, dw) = wheel.curve.eval(s);
     let r = wheel.r0 - w;
     let eta = sigma * (wheel.offset + s);
     let (sf, cf, sp, cp) = (pose.sin_roll, pose.cos_roll, pose.sin_yaw, pose.cos_yaw);
-    // tan(atan(sigma dw) + roll) by the addition formula (|dw tan roll| << 1 on a profile).
+    // slope = tan(atan(sigma dw) + roll) = (t + tan roll) / (1 − t tan roll) (the addition
+    // formula; |dw tan roll| << 1 on a profile) and tan θ = slope sin ψ / (cos φ + slope
+    // sin φ cos ψ), both fractions kept as numerator and denominator: one square root and
+    // one division give cos θ and sin θ.
     let t = sigma * dw;
-    let slope = (t + pose.tan_roll) / (1.0 - t * pose.tan_roll);
-    let tan_theta = slope * sp / (cf + slope * sf * cp);
-    let cos_theta = 1.0 / (1.0 + tan_theta * tan_theta).sqrt();
-    let sin_theta = tan_theta * cos_theta;
+    let (slope_num, slope_den) = (t + pose.tan_roll, 1.0 - t * pose.tan_roll);
+    let tan_num = slope_num * sp;
+    let tan_den = slope_den * cf + slope_num * sf * cp;
+    let inv_hyp = 1.0 / (tan_num * tan_num + tan_den * tan_den).sqrt();
+    let cos_theta = tan_den.abs() * inv_hyp;
+    let sin_theta = tan_num * tan_den.signum() * inv_hyp;
     let across = eta * cf + r * cos_theta * sf;
     let y_t = pose.y + r * sin_theta * sp + across * cp;
     let z_t = eta * sf - r * cos_theta * cf;
@@ -160,6 +167,30 @@ fn probe(
     })
 }
 
+/// The probe of the wheel slice at profile position `s`, anywhere on the profile.
+fn probe_at(
+    wheel: &PlacedWheel,
+    rail: &PlacedRail,
+    side: WheelSide,
+    pose: Pose,
+    s: f64,
+) -> Option<Probe> {
+    probe(wheel, rail, side, pose, s, wheel.curve.eval(s))
+}
+
+/// The probe of the wheel slice at profile sample `i` (the sampled value and slope, no
+/// interpolation).
+fn probe_sample(
+    wheel: &PlacedWheel,
+    rail: &PlacedRail,
+    side: WheelSide,
+    pose: Pose,
+    i: usize,
+) -> Option<Probe> {
+    let c = &wheel.curve;
+    probe(wheel, rail, side, pose, c.position(i), (c.z[i], c.dz[i]))
+}
+
 /// Number of fine samples in one coarse step of the scan.
 const COARSE: usize = 25;
 
@@ -173,9 +204,7 @@ fn wheel_candidates(pair: &ContactPair, side: WheelSide, pose: Pose) -> Vec<(f64
     let rail = pair.rail(side);
     let n = wheel.curve.z.len();
     let position = |i: f64| wheel.curve.start + i * SAMPLE_STEP;
-    let gap = |i: usize| {
-        probe(wheel, rail, side, pose, position(i as f64)).map_or(f64::INFINITY, |p| p.gap)
-    };
+    let gap = |i: usize| probe_sample(wheel, rail, side, pose, i).map_or(f64::INFINITY, |p| p.gap);
     // Coarse scan: keep the two lowest local minima (tread and flange may compete).
     let coarse: Vec<(usize, f64)> = (0..n).step_by(COARSE).map(|i| (i, gap(i))).collect();
     let mut candidates: Vec<(usize, f64)> = (0..coarse.len())
@@ -211,7 +240,7 @@ fn wheel_candidates(pair: &ContactPair, side: WheelSide, pose: Pose) -> Vec<(f64
                 at += (0.5 * (a - c) / curvature).clamp(-1.0, 1.0);
             }
         }
-        let refined = probe(wheel, rail, side, pose, position(at)).map_or(g, |p| p.gap.min(g));
+        let refined = probe_at(wheel, rail, side, pose, position(at)).map_or(g, |p| p.gap.min(g));
         let s = if refined < g {
             position(at)
         } else {
@@ -282,7 +311,7 @@ impl ContactPair {
         let at = |k: usize| {
             candidates
                 .get(k)
-                .and_then(|c| probe(self.wheel(side), self.rail(side), side, pose, c.0))
+                .and_then(|c| probe_at(self.wheel(side), self.rail(side), side, pose, c.0))
         };
         let first = at(0).ok_or(no_overlap)?;
         Ok((first, at(1)))
@@ -317,29 +346,31 @@ impl ContactPair {
         let rail = self.rail(side);
         let (w, dw) = wheel.curve.eval(p.s_wheel);
         let d2w = wheel.curve.second_derivative(p.s_wheel);
-        let (_, dh) = rail.curve.eval(p.s_rail);
+        let (h, dh) = rail.curve.eval(p.s_rail);
         let d2h = rail.curve.second_derivative(p.s_rail);
         let r = wheel.r0 - w;
-        let profile_angle = dw.atan();
+        // sqrt(1 + slope²) of both profiles: 1 / cos of the profile angle, and the
+        // curvature's (1 + slope²)^(3/2).
+        let (wheel_sec, rail_sec) = ((1.0 + dw * dw).sqrt(), (1.0 + dh * dh).sqrt());
         WheelContact {
             rolling_radius: r,
-            contact_angle: profile_angle + side.sign() * pose.roll,
+            contact_angle: dw.atan() + side.sign() * pose.roll,
             y_wheel: p.s_wheel,
-            y_rail: rail_profile_y(rail, p.s_rail),
+            y_rail: rail_profile_y(rail, p.s_rail, h),
             x_lead: p.x,
             lateral_arm: side.sign() * p.eta,
-            curv_x: profile_angle.cos() / r,
-            curv_y: d2w / (1.0 + dw * dw).powf(1.5) - d2h / (1.0 + dh * dh).powf(1.5),
+            curv_x: 1.0 / (wheel_sec * r),
+            curv_y: d2w / (wheel_sec * wheel_sec * wheel_sec)
+                - d2h / (rail_sec * rail_sec * rail_sec),
         }
     }
 }
 
-/// Converts an outward track-frame rail position back to the rail profile's own coordinate.
-fn rail_profile_y(rail: &PlacedRail, s_out: f64) -> f64 {
-    let (h, _) = rail.curve.eval(s_out);
-    let (s_rot, z_rot) = (s_out - rail.origin_s, h);
-    let (sin, cos) = rail.inclination.sin_cos();
-    s_rot * cos + z_rot * sin
+/// Converts an outward track-frame rail position `s_out` (rail height `h` there) back to
+/// the rail profile's own coordinate.
+fn rail_profile_y(rail: &PlacedRail, s_out: f64, h: f64) -> f64 {
+    let (sin, cos) = rail.inclination_sin_cos();
+    (s_out - rail.origin_s) * cos + h * sin
 }
 
 /// One slice of a wheel at a pose, for the elastic contact: its vertical gap to the rail and
@@ -350,8 +381,8 @@ pub struct WheelSlice {
     pub gap: f64,
     /// Slope of the wheel profile there (`dz/dy` in the wheel's own outward frame).
     pub profile_slope: f64,
-    /// Contact angle of the slice [rad] (profile angle plus the side's roll).
-    pub contact_angle: f64,
+    /// Cosine of the slice's contact angle (profile angle plus the side's roll).
+    pub cos_angle: f64,
     /// Relative curvature in the rolling direction, `cos(profile angle) / r` [1/m].
     pub curv_x: f64,
     probe: Probe,
@@ -380,9 +411,8 @@ impl ContactPair {
         let wheel = self.wheel(side);
         let rail = self.rail(side);
         let n = wheel.curve.z.len();
-        let position = |i: usize| wheel.curve.start + i as f64 * SAMPLE_STEP;
         let gap =
-            |i: usize| probe(wheel, rail, side, pose, position(i)).map_or(f64::INFINITY, |p| p.gap);
+            |i: usize| probe_sample(wheel, rail, side, pose, i).map_or(f64::INFINITY, |p| p.gap);
         let scan: Vec<f64> = (0..n).step_by(SLICE_SCAN).map(gap).collect();
         let lowest = scan.iter().copied().fold(f64::INFINITY, f64::min);
         let near = |i: usize| {
@@ -390,22 +420,24 @@ impl ContactPair {
             let ends = [scan[k], *scan.get(k + 1).unwrap_or(&scan[k])];
             ends.iter().any(|&g| g < lowest + gap_window)
         };
-        let roll_side = side.sign() * pose.roll;
+        let (sin_roll, cos_roll) = (side.sign() * pose.roll).sin_cos();
         (0..n)
             .step_by(stride.max(1))
             .map(|i| {
                 if !near(i) {
                     return None;
                 }
-                let s = position(i);
-                probe(wheel, rail, side, pose, s).map(|p| {
-                    let (w, dw) = wheel.curve.eval(s);
-                    let profile_angle = dw.atan();
+                probe_sample(wheel, rail, side, pose, i).map(|p| {
+                    let (w, dw) = (wheel.curve.z[i], wheel.curve.dz[i]);
+                    // cos and sin of the profile angle atan(dw), then of the contact angle
+                    // (profile angle plus the side's roll) by the addition formula.
+                    let cos_profile = 1.0 / (1.0 + dw * dw).sqrt();
+                    let sin_profile = dw * cos_profile;
                     WheelSlice {
                         gap: p.gap,
                         profile_slope: dw,
-                        contact_angle: profile_angle + roll_side,
-                        curv_x: profile_angle.cos() / (wheel.r0 - w),
+                        cos_angle: cos_profile * cos_roll - sin_profile * sin_roll,
+                        curv_x: cos_profile / (wheel.r0 - w),
                         probe: p,
                     }
                 })
