@@ -203,12 +203,18 @@ fn summarise(
     sliced: &Sliced,
     describe: &dyn Fn(&WheelSlice) -> WheelContact,
 ) -> PatchSummary {
-    let range = patch.first..patch.first + patch.loads.len();
-    let contacts: Vec<WheelContact> = sliced.slices[range]
+    // Only the loaded strips are described: an unloaded one adds nothing to the means.
+    let (contacts, loads): (Vec<WheelContact>, Vec<f64>) = patch
+        .loads
         .iter()
-        .map(|s| s.as_ref().map_or_else(WheelContact::default, describe))
-        .collect();
-    let (contact, _) = weighted_contact(&contacts, &patch.loads);
+        .zip(&sliced.slices[patch.first..])
+        .filter(|(&load, _)| load != 0.0)
+        .map(|(&load, s)| {
+            let contact = s.as_ref().map_or_else(WheelContact::default, describe);
+            (contact, load)
+        })
+        .unzip();
+    let (contact, _) = weighted_contact(&contacts, &loads);
     let semi_b = 0.5 * patch.width(&sliced.strips);
     let area = patch.area(&sliced.strips);
     PatchSummary {
