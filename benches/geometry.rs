@@ -1,8 +1,11 @@
 //! Benchmark: building the default S1002/UIC60 contact tables (±15 mm × 0.1 mm × 9 yaws),
-//! rigid and elastic, and the elastic contact of one wheel at one pose (what each of the
-//! 2 × 2709 elastic table entries costs).
+//! rigid and elastic (both mirrored: the half y_rel >= 0 solved), the elastic contact of one
+//! wheel at one pose (what each solved elastic table entry costs per wheel: strips, the
+//! load's approach, the patch summaries), and the normal-contact solve alone on 0.1 mm
+//! strips of a Hertzian gap (what the strip kernel costs per contact).
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use railstab::contact::elastic::{carry_load, hertzian_strips};
 use railstab::contact::Material;
 use railstab::geometry::elastic::elastic_wheel;
 use railstab::geometry::{
@@ -50,9 +53,19 @@ fn one_elastic_contact(c: &mut Criterion) {
     }
 }
 
+/// The approach carrying the static wheel load on a tread-like Hertzian gap (lateral
+/// radius 0.3 m, rolling-direction curvature 1/0.375 m), 161 strips of 0.1 mm.
+fn one_normal_contact_solve(c: &mut Criterion) {
+    let material = Material::from_shear_modulus(8e10, 0.3);
+    let strips = hertzian_strips(0.3, 1.0, 1.0 / 0.375, 1e-4, 8e-3);
+    c.bench_function("elastic normal contact solve 0.1 mm strips", |b| {
+        b.iter(|| carry_load(&strips, 85_307.0, material, 3e-3).unwrap())
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = default_tables, one_elastic_contact
+    targets = default_tables, one_elastic_contact, one_normal_contact_solve
 }
 criterion_main!(benches);
