@@ -99,7 +99,10 @@ fn main() {
     let t32 = newton_iteration(&sim, &f32_2, &point, 1e-2);
     println!("one Newton iteration (1 + 42 runs of one period):");
     println!("  cpu f64, 1 thread : {t1:.3} s");
-    println!("  cpu f64, 2 threads: {t2:.3} s ({:.2}x one thread)", t1 / t2);
+    println!(
+        "  cpu f64, 2 threads: {t2:.3} s ({:.2}x one thread)",
+        t1 / t2
+    );
     println!("  cpu f32, 2 threads: {t32:.3} s ({:.2}x f64)", t2 / t32);
     match GpuBackend::new(batch.clone(), GpuOptions::default()) {
         Ok(gpu) => {

@@ -143,8 +143,16 @@ pub fn follow_branch<F: Flow>(
         };
         let last_ptp = points.last().expect("the first point").orbit.ptp();
         let chord = Some(&current.linearization);
-        let outcome = correct(flow, &guess, steps, constraint, true, chord, &options.newton)
-            .and_then(|next| Ok((Orbit::of(flow, &next)?, next)));
+        let outcome = correct(
+            flow,
+            &guess,
+            steps,
+            constraint,
+            true,
+            chord,
+            &options.newton,
+        )
+        .and_then(|next| Ok((Orbit::of(flow, &next)?, next)));
         match outcome {
             Ok((orbit, next)) => {
                 let (lo, hi) = options.param_range;

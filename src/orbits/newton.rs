@@ -209,7 +209,9 @@ pub fn correct<F: Flow>(
                 param: point.param,
                 iteration,
             })?;
-        let accepted = damped_step(flow, &point, &delta, steps, constraint, &scales, norm, options);
+        let accepted = damped_step(
+            flow, &point, &delta, steps, constraint, &scales, norm, options,
+        );
         iteration += 1;
         match accepted {
             Some((trial, trial_end, r, trial_norm)) => {

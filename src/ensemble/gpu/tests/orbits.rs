@@ -85,6 +85,12 @@ fn monodromy_columns_on_the_gpu_match_the_cpu_f32_twin() {
          GPU - f32 twin {gpu_vs_twin:.2e}, f32 twin - f64 {twin_vs_f64:.2e}"
     );
     assert!(m_gpu.iter().all(|v| v.is_finite()));
-    assert!(gpu_vs_twin <= twin_vs_f64.max(1e-3 * scale), "{gpu_vs_twin} vs {twin_vs_f64}");
-    assert!(twin_vs_f64 < 0.05 * scale, "f32 columns off by {twin_vs_f64} of {scale}");
+    assert!(
+        gpu_vs_twin <= twin_vs_f64.max(1e-3 * scale),
+        "{gpu_vs_twin} vs {twin_vs_f64}"
+    );
+    assert!(
+        twin_vs_f64 < 0.05 * scale,
+        "f32 columns off by {twin_vs_f64} of {scale}"
+    );
 }
