@@ -5,7 +5,7 @@
 //! parametrised [`OdeSystem`] on the rayon pool; the vehicle's flow
 //! ([`super::VehicleFlow`]) hands its batches to the batch engine's backend instead.
 
-use crate::integrate::{OdeSystem, Rk4};
+use crate::integrate::{Control, OdeSystem, Rk4};
 
 /// One trajectory of a batch: `start` carried over `period` in `steps` equal RK4 steps at
 /// parameter value `param`.
@@ -77,7 +77,10 @@ pub trait Flow {
         let system = self.system(run.param)?;
         let k = self.observed();
         let mut samples = Vec::with_capacity(run.steps as usize + 1);
-        integrate(&system, run, |x| samples.push(x[k]))?;
+        integrate(&system, run, |x| {
+            samples.push(x[k]);
+            Control::Continue
+        })?;
         Ok(cyclic_extremes(&samples))
     }
 }
@@ -116,17 +119,18 @@ pub fn run_on_pool<F: Flow + Sync>(flow: &F, runs: &[FlowRun]) -> Vec<Result<Vec
         .with_max_len(1)
         .map(|run| {
             let system = flow.system(run.param)?;
-            integrate(&system, run, |_| {})
+            integrate(&system, run, |_| Control::Continue)
         })
         .collect()
 }
 
 /// Carries `run.start` over `run.period` in `run.steps` RK4 steps of `sys`, showing every
-/// state (the start included) to `observe`; the final state, or why the run failed.
+/// state (the start included) to `observe`, which may end the run early
+/// ([`Control::Stop`]); the last state, or why the run failed.
 pub fn integrate<S: OdeSystem<f64> + ?Sized>(
     sys: &S,
     run: &FlowRun,
-    mut observe: impl FnMut(&[f64]),
+    mut observe: impl FnMut(&[f64]) -> Control,
 ) -> Result<Vec<f64>, String> {
     let n = sys.dim();
     if run.start.len() != n {
@@ -144,10 +148,13 @@ pub fn integrate<S: OdeSystem<f64> + ?Sized>(
     let h = run.period / run.steps as f64;
     let mut x = run.start.clone();
     let mut rk4 = Rk4::<f64>::new(n);
-    observe(&x);
+    let mut control = observe(&x);
     for k in 0..run.steps {
+        if control == Control::Stop {
+            break;
+        }
         rk4.step(sys, k as f64 * h, h, &mut x);
-        observe(&x);
+        control = observe(&x);
     }
     match x.iter().all(|v| v.is_finite()) {
         true => Ok(x),

@@ -6,6 +6,7 @@ use super::flow::{integrate, Flow, FlowRun};
 use super::newton::{correct, Constraint, Converged, NewtonOptions, Point};
 use super::OrbitError;
 use crate::analysis::linear::eigenvalues;
+use crate::integrate::Control;
 use nalgebra::{Complex, DMatrix};
 
 /// The Floquet multipliers of an orbit: the eigenvalues of its monodromy matrix. One of them
@@ -160,9 +161,9 @@ pub fn solve_orbit<F: Flow>(
 }
 
 /// A guess of the orbit a trajectory from `start` settles on at `param`: integrated with the
-/// flow's largest step for at most `max_time`, the state and time where the section
-/// component falls through the section value are interpolated between steps; the third
-/// such crossing is the start, the time since the second the period. The trajectory must
+/// flow's largest step for at most `max_time` (until the third crossing), the state and
+/// time where the section component falls through the section value are interpolated
+/// between steps; the third such crossing is the start, the time since the second the period. The trajectory must
 /// have settled: the observed component at the third crossing within
 /// [`SETTLED_FRACTION`] of its range over the last period from its value at the second.
 pub fn cycle_guess<F: Flow>(
@@ -206,6 +207,10 @@ pub fn cycle_guess<F: Flow>(
             previous = Some(x.to_vec());
         }
         index += 1;
+        match crossings.len() {
+            3 => Control::Stop,
+            _ => Control::Continue,
+        }
     });
     outcome.map_err(|reason| OrbitError::Flow { param, reason })?;
     match crossings.as_slice() {
