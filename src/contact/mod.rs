@@ -68,7 +68,10 @@ pub use fastsim::{
 };
 pub use hertz::{hertz_shape, load_from_approach, HertzEllipse, HertzShape, Material};
 pub use kalker::{creep_coefficients, CreepCoefficients};
-pub use simplified::{creep_forces, creep_forces_batch, Patch};
+pub use simplified::{
+    creep_forces, creep_forces_batch, creep_forces_shaped, creep_forces_shaped_batch, Patch,
+    PatchShape,
+};
 
 /// Creepages in contact-local axes (see the module doc for signs).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

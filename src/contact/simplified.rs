@@ -190,6 +190,136 @@ pub struct Patch<R> {
     pub c23: R,
 }
 
+/// Samples of a [`PatchShape`] across the patch, at `t_k = -1 + 2k / (SHAPE_SAMPLES - 1)`.
+pub const SHAPE_SAMPLES: usize = 17;
+
+/// The shape of a non-elliptic patch in a compact, fixed-size form (one per contact, `Copy`,
+/// mirrors a WGSL struct), relative to the equivalent ellipse of its [`Patch`] (semi-axes
+/// `a`, `b`): `t = y / b` across the patch, measured from the middle of the loaded band.
+///
+/// At a strip at `t` (the kernel's strip positions, `c2 = 1 - t^2`), with `L(t)` and `B(t)`
+/// the linear interpolations of [`length`](Self::length) and [`bound`](Self::bound) in the
+/// samples (the kernel forms it as a sum of hat functions, `max(0, 1 - |u - k|)`: no
+/// division, no data-dependent index):
+/// * half-length over `a`: `l = sqrt(c2) (1 + L(t))`;
+/// * peak traction bound at the strip's middle (the bound along the strip is parabolic, as
+///   in the elliptic kernel), over the ellipse's peak `2 mu N / (pi a b)`:
+///   `paraboloid c2 + l B(t)`.
+///
+/// [`ellipse`](Self::ellipse) (`L = B = 0`, `paraboloid = 1`) is the elliptic kernel
+/// exactly: `l = sqrt(c2)` and Kalker's paraboloid `c2`. A patch whose strips carry
+/// semi-elliptic pressure with a peak proportional to the strip's half-length, `p0 = C l`
+/// (Kik and Piotrowski's, see [`super::elastic`]), has, when each strip's parabolic bound
+/// carries that strip's load `mu q`, the peak bound `3 mu q / (4 l) = (3 pi / 8) mu C l`:
+/// `paraboloid = 0` and a constant `B` (so the bound samples cost no accuracy). The length
+/// is stored as a ratio to the ellipse's because a patch's half-length falls to zero at its
+/// edges like the ellipse's (`~ sqrt(distance)`): the ratio stays bounded there and
+/// interpolates well, where `l / a` itself does not.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PatchShape<R> {
+    /// `l / (a sqrt(1 - t^2)) - 1` at the samples: the strip half-length relative to the
+    /// equivalent ellipse's.
+    pub length: [R; SHAPE_SAMPLES],
+    /// The part of the strip's peak bound proportional to its half-length, over
+    /// `2 mu N / (pi a b)` per unit `l / a`, at the samples.
+    pub bound: [R; SHAPE_SAMPLES],
+    /// Weight of Kalker's paraboloid `1 - t^2` in the bound (1 for the ellipse).
+    pub paraboloid: R,
+    /// Middle of the loaded band over `b`, from the point the forces and spin refer to
+    /// (the patch's load centre): strip `t` lies at `y = b (t + offset)`.
+    pub offset: R,
+}
+
+impl<R: Real> PatchShape<R> {
+    /// The elliptic patch of [`creep_forces`].
+    pub fn ellipse() -> PatchShape<R> {
+        PatchShape {
+            length: [R::zero(); SHAPE_SAMPLES],
+            bound: [R::zero(); SHAPE_SAMPLES],
+            paraboloid: R::one(),
+            offset: R::zero(),
+        }
+    }
+
+    /// The same shape in another float type.
+    pub fn cast<S: Real>(&self) -> PatchShape<S> {
+        PatchShape {
+            length: self.length.map(|x| S::of(x.as_f64())),
+            bound: self.bound.map(|x| S::of(x.as_f64())),
+            paraboloid: S::of(self.paraboloid.as_f64()),
+            offset: S::of(self.offset.as_f64()),
+        }
+    }
+
+    /// Position `t_k` of sample `k` in `[-1, 1]`.
+    pub fn sample_position(k: usize) -> f64 {
+        -1.0 + 2.0 * k as f64 / (SHAPE_SAMPLES - 1) as f64
+    }
+
+    /// Half-length over `a` and peak bound over `2 mu N / (pi a b)` of the strip at `t`
+    /// (what the kernel uses; for tests and callers).
+    pub fn strip_at(&self, t: R) -> (R, R) {
+        let c2 = max_of(R::one() - t * t, R::zero());
+        StripLaw::strip(self, t, c2)
+    }
+}
+
+/// How the kernel's strips get their half-length and bound: the ellipse (the code of the
+/// elliptic kernel, unchanged) or a [`PatchShape`].
+trait StripLaw<R: Real>: Copy {
+    /// Half-length over `a` and peak bound over the unit bound of the strip at `t`
+    /// (`c2 = 1 - t^2`, floored at 0).
+    fn strip(&self, t: R, c2: R) -> (R, R);
+    /// Longitudinal stick slope at `t = 0` from the one at the reference point.
+    fn slope_at_middle(&self, kx: R, ks_y: R) -> R;
+    /// Lateral position over `b` from the reference point of the strip at `t`.
+    fn position(&self, t: R) -> R;
+}
+
+/// The elliptic patch.
+#[derive(Clone, Copy)]
+struct Ellipse;
+
+impl<R: Real> StripLaw<R> for Ellipse {
+    #[inline(always)]
+    fn strip(&self, _t: R, c2: R) -> (R, R) {
+        (c2.sqrt(), c2)
+    }
+    #[inline(always)]
+    fn slope_at_middle(&self, kx: R, _ks_y: R) -> R {
+        kx
+    }
+    #[inline(always)]
+    fn position(&self, t: R) -> R {
+        t
+    }
+}
+
+impl<R: Real> StripLaw<R> for PatchShape<R> {
+    #[inline(always)]
+    fn strip(&self, t: R, c2: R) -> (R, R) {
+        // Linear interpolation as a sum of hats max(0, 1 - |u - k|), u = (t + 1)(K - 1)/2.
+        let u = (t + R::one()) * R::of(0.5 * (SHAPE_SAMPLES - 1) as f64);
+        let (mut length, mut bound) = (R::zero(), R::zero());
+        for k in 0..SHAPE_SAMPLES {
+            let d = u - R::of(k as f64);
+            let hat = max_of(R::one() - max_of(d, -d), R::zero());
+            length += self.length[k] * hat;
+            bound += self.bound[k] * hat;
+        }
+        let half = c2.sqrt() * (R::one() + length);
+        (half, self.paraboloid * c2 + half * bound)
+    }
+    #[inline(always)]
+    fn slope_at_middle(&self, kx: R, ks_y: R) -> R {
+        kx - ks_y * self.offset
+    }
+    #[inline(always)]
+    fn position(&self, t: R) -> R {
+        t + self.offset
+    }
+}
+
 /// `max(x, y)` as a select (WGSL `select`/`max`); the second argument when either is NaN.
 #[inline(always)]
 fn max_of<R: Real>(x: R, y: R) -> R {
@@ -287,7 +417,7 @@ struct Strips<R> {
 }
 
 #[inline(always)]
-fn strips<R: Real>(k: &Scaled<R>) -> Strips<R> {
+fn strips<R: Real, S: StripLaw<R>>(k: &Scaled<R>, shape: &S) -> Strips<R> {
     let one = R::one();
     let zero = [R::zero(); STRIPS];
     let mut st = Strips {
@@ -298,22 +428,24 @@ fn strips<R: Real>(k: &Scaled<R>) -> Strips<R> {
         bound: zero,
         weight: zero,
     };
+    // The longitudinal slope at t = 0 of the shape's frame (the ellipse: kx itself).
+    let kx = shape.slope_at_middle(k.kx, k.ks_y);
     // STRIP_GROUP Gauss points on each side of the line kx - ks_y t = 0: strip j lies in
     // [lo, lo + len] with lo = t_split (upper group) or -1 (lower), written as the
     // branch-free `lo = A t_split + B`, `len = C t_split + D` with per-strip constants.
-    let t_split = split_point(-k.kx, k.ks_y, one);
+    let t_split = split_point(-kx, k.ks_y, one);
     for j in 0..STRIPS {
         let [lo_a, lo_b, len_c, len_d, frac, weight] = STRIP_LAYOUT[j];
         let lo = R::of(lo_a) * t_split + R::of(lo_b);
         let len = R::of(len_c) * t_split + R::of(len_d);
         let t = lo + len * R::of(frac);
         let c2 = max_of(one - t * t, R::zero());
-        let half = c2.sqrt();
-        st.t[j] = t;
+        let (half, bound) = shape.strip(t, c2);
+        st.t[j] = shape.position(t);
         st.half[j] = half;
-        st.slope_x[j] = k.kx - k.ks_y * t;
+        st.slope_x[j] = kx - k.ks_y * t;
         st.spin_s[j] = k.ks_x * half;
-        st.bound[j] = k.fill * c2;
+        st.bound[j] = k.fill * bound;
         st.weight[j] = R::of(weight) * len * half;
     }
     st
@@ -404,12 +536,13 @@ fn strip_sums_to_forces<R: Real>(st: &Strips<R>, k: &Scaled<R>, m: &Marches<R>) 
 /// two marches of every contact interleaved cell by cell (independent chains; the order
 /// of each chain's own operations, hence the result, does not depend on `N`), forces.
 #[inline(always)]
-fn kernel<R: Real, const N: usize>(
+fn kernel<R: Real, S: StripLaw<R>, const N: usize>(
     patches: &[Patch<R>; N],
+    shapes: &[S; N],
     creepages: &[Creepage<R>; N],
 ) -> [Creep<R>; N] {
     let k: [Scaled<R>; N] = std::array::from_fn(|c| scaled(&patches[c], creepages[c]));
-    let st: [Strips<R>; N] = std::array::from_fn(|c| strips(&k[c]));
+    let st: [Strips<R>; N] = std::array::from_fn(|c| strips(&k[c], &shapes[c]));
     let mut m = [Marches::start(); N];
     for i in 0..COARSE_CELLS {
         for c in 0..N {
@@ -443,33 +576,79 @@ pub fn creep_forces_batch<R: Real, const N: usize>(
     patches: &[Patch<R>; N],
     creepages: &[Creepage<R>; N],
 ) -> [Creep<R>; N] {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if avx512_available() {
-            // SAFETY: the CPU supports AVX-512 F and VL, checked just above.
-            return unsafe { creep_forces_avx512(patches, creepages) };
-        }
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: the CPU supports AVX, checked just above.
-            return unsafe { creep_forces_avx(patches, creepages) };
-        }
-    }
-    kernel(patches, creepages)
+    dispatch(patches, &[Ellipse; N], creepages)
 }
 
 /// [`creep_forces`] compiled for the crate's baseline target (SSE2 on x86_64).
 pub fn creep_forces_portable<R: Real>(patch: &Patch<R>, creepage: Creepage<R>) -> Creep<R> {
-    let [creep] = kernel(&[*patch], &[creepage]);
+    let [creep] = kernel(&[*patch], &[Ellipse], &[creepage]);
     creep
+}
+
+/// Creep forces on a non-elliptic patch: [`creep_forces`] with each strip's half-length and
+/// traction bound taken from `shape` (see [`PatchShape`]); `patch` gives the equivalent
+/// ellipse (flexibilities, Kalker's coefficients, the units) and `mu_n`. With
+/// [`PatchShape::ellipse`] the forces are bitwise those of [`creep_forces`] (test
+/// `elliptic_shape_is_the_elliptic_kernel`). The same constraints as the elliptic kernel
+/// (fixed work, only `+ - * /`, `sqrt`, `max`), about 2 x [`SHAPE_SAMPLES`] more vector
+/// operations per strip lane in the setup.
+pub fn creep_forces_shaped<R: Real>(
+    patch: &Patch<R>,
+    shape: &PatchShape<R>,
+    creepage: Creepage<R>,
+) -> Creep<R> {
+    let [creep] = creep_forces_shaped_batch(&[*patch], &[*shape], &[creepage]);
+    creep
+}
+
+/// [`creep_forces_shaped`] of `N` contacts in one call (bitwise the same results).
+pub fn creep_forces_shaped_batch<R: Real, const N: usize>(
+    patches: &[Patch<R>; N],
+    shapes: &[PatchShape<R>; N],
+    creepages: &[Creepage<R>; N],
+) -> [Creep<R>; N] {
+    dispatch(patches, shapes, creepages)
+}
+
+/// [`creep_forces_shaped`] compiled for the crate's baseline target.
+pub fn creep_forces_shaped_portable<R: Real>(
+    patch: &Patch<R>,
+    shape: &PatchShape<R>,
+    creepage: Creepage<R>,
+) -> Creep<R> {
+    let [creep] = kernel(&[*patch], &[*shape], &[creepage]);
+    creep
+}
+
+/// The build the CPU runs best (AVX-512VL, AVX, the baseline).
+#[inline(always)]
+fn dispatch<R: Real, S: StripLaw<R>, const N: usize>(
+    patches: &[Patch<R>; N],
+    shapes: &[S; N],
+    creepages: &[Creepage<R>; N],
+) -> [Creep<R>; N] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if avx512_available() {
+            // SAFETY: the CPU supports AVX-512 F and VL, checked just above.
+            return unsafe { creep_forces_avx512(patches, shapes, creepages) };
+        }
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX, checked just above.
+            return unsafe { creep_forces_avx(patches, shapes, creepages) };
+        }
+    }
+    kernel(patches, shapes, creepages)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn creep_forces_avx<R: Real, const N: usize>(
+fn creep_forces_avx<R: Real, S: StripLaw<R>, const N: usize>(
     patches: &[Patch<R>; N],
+    shapes: &[S; N],
     creepages: &[Creepage<R>; N],
 ) -> [Creep<R>; N] {
-    kernel(patches, creepages)
+    kernel(patches, shapes, creepages)
 }
 
 /// Whether the CPU has what [`creep_forces_avx512`] is compiled for.
@@ -483,11 +662,12 @@ fn avx512_available() -> bool {
 /// interleaved marches of a batch then stay in registers.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl")]
-fn creep_forces_avx512<R: Real, const N: usize>(
+fn creep_forces_avx512<R: Real, S: StripLaw<R>, const N: usize>(
     patches: &[Patch<R>; N],
+    shapes: &[S; N],
     creepages: &[Creepage<R>; N],
 ) -> [Creep<R>; N] {
-    kernel(patches, creepages)
+    kernel(patches, shapes, creepages)
 }
 
 #[cfg(test)]
@@ -580,7 +760,8 @@ mod tests {
 
     /// One compiled build of the kernel for a single contact.
     #[cfg(target_arch = "x86_64")]
-    type SingleBuild<R> = unsafe fn(&[Patch<R>; 1], &[Creepage<R>; 1]) -> [Creep<R>; 1];
+    type SingleBuild<R> =
+        unsafe fn(&[Patch<R>; 1], &[Ellipse; 1], &[Creepage<R>; 1]) -> [Creep<R>; 1];
 
     /// Every build the CPU can run (AVX-512VL, AVX, the baseline) and the dispatched path
     /// give bitwise the baseline build's forces, one contact per call and four.
@@ -599,19 +780,21 @@ mod tests {
             let single = |f: SingleBuild<R>| {
                 std::array::from_fn(|c| {
                     // SAFETY: called only where the CPU has the build's features.
-                    let [creep] = unsafe { f(&[patches[c]], &[creepages[c]]) };
+                    let [creep] = unsafe { f(&[patches[c]], &[Ellipse], &[creepages[c]]) };
                     creep
                 })
             };
             if std::arch::is_x86_feature_detected!("avx") {
                 // SAFETY: the CPU supports AVX.
-                builds.push(("avx batch", unsafe { creep_forces_avx(patches, creepages) }));
+                builds.push(("avx batch", unsafe {
+                    creep_forces_avx(patches, &[Ellipse; 4], creepages)
+                }));
                 builds.push(("avx single", single(creep_forces_avx)));
             }
             if avx512_available() {
                 // SAFETY: the CPU supports AVX-512 F and VL.
                 builds.push(("avx512 batch", unsafe {
-                    creep_forces_avx512(patches, creepages)
+                    creep_forces_avx512(patches, &[Ellipse; 4], creepages)
                 }));
                 builds.push(("avx512 single", single(creep_forces_avx512)));
             }
@@ -714,5 +897,111 @@ mod tests {
             Creepage::default(),
         );
         assert_eq!((zero.fx, zero.fy, zero.mz), (0.0, 0.0, 0.0));
+    }
+
+    /// A non-elliptic test shape: longer strips on one side, a bound that varies.
+    fn lopsided_shape() -> PatchShape<f64> {
+        let mut shape = PatchShape::ellipse();
+        shape.paraboloid = 0.2;
+        shape.offset = -0.15;
+        for k in 0..SHAPE_SAMPLES {
+            let t = PatchShape::<f64>::sample_position(k);
+            shape.length[k] = 0.3 * t - 0.1 * t * t;
+            shape.bound[k] = 0.9 + 0.2 * t;
+        }
+        shape
+    }
+
+    /// With the elliptic shape the shaped kernel is the elliptic one: bitwise (so within
+    /// the 1e-6 mu N asked of it), f64 and f32, every build and batching.
+    #[test]
+    fn elliptic_shape_is_the_elliptic_kernel() {
+        let grid = creepage_grid();
+        for (ratio, load) in [(0.2, 2.8e4), (1.0, 1.0e4), (5.0, 4.0e4), (2.0, 0.0)] {
+            let (p64, p32) = (
+                tread_patch::<f64>(ratio, load),
+                tread_patch::<f32>(ratio, load),
+            );
+            let (e64, e32) = (PatchShape::<f64>::ellipse(), PatchShape::<f32>::ellipse());
+            for &c in &grid {
+                let (r64, r32) = (creep_forces(&p64, c), creep_forces(&p32, cast(c)));
+                for s in [
+                    creep_forces_shaped(&p64, &e64, c),
+                    creep_forces_shaped_portable(&p64, &e64, c),
+                    creep_forces_shaped_batch(&[p64; 2], &[e64; 2], &[c; 2])[1],
+                ] {
+                    assert_eq!(s, r64, "a/b {ratio} {c:?}");
+                    let d = (s.fx - r64.fx).abs().max((s.fy - r64.fy).abs());
+                    assert!(d <= 1e-6 * load, "{d}");
+                }
+                for s in [
+                    creep_forces_shaped(&p32, &e32, cast(c)),
+                    creep_forces_shaped_portable(&p32, &e32, cast(c)),
+                    creep_forces_shaped_batch(&[p32; 2], &[e32; 2], &[cast(c); 2])[0],
+                ] {
+                    assert_eq!(s, r32, "a/b {ratio} {c:?}");
+                }
+            }
+        }
+    }
+
+    /// The interpolation is the samples' at the samples and linear between them.
+    #[test]
+    fn shape_interpolates_its_samples_linearly() {
+        let shape = lopsided_shape();
+        let strip = |t: f64| {
+            let (half, bound) = shape.strip_at(t);
+            let e = (1.0 - t * t).sqrt();
+            (half / e - 1.0, (bound - 0.2 * e * e) / half)
+        };
+        for k in 1..SHAPE_SAMPLES - 1 {
+            let t = PatchShape::<f64>::sample_position(k);
+            let (l, b) = strip(t);
+            assert!((l - shape.length[k]).abs() < 1e-14 && (b - shape.bound[k]).abs() < 1e-14);
+            let t_next = PatchShape::<f64>::sample_position(k + 1);
+            let (l, b) = strip(0.75 * t + 0.25 * t_next);
+            let l_lin = 0.75 * shape.length[k] + 0.25 * shape.length[k + 1];
+            let b_lin = 0.75 * shape.bound[k] + 0.25 * shape.bound[k + 1];
+            assert!((l - l_lin).abs() < 1e-14 && (b - b_lin).abs() < 1e-14);
+        }
+    }
+
+    /// Builds and batching agree bitwise on a non-elliptic shape too; the forces stay
+    /// within the bound's total and the shape changes them.
+    #[test]
+    fn shaped_builds_and_batching_agree_bitwise() {
+        let shape = lopsided_shape();
+        let s32 = shape.cast::<f32>();
+        let grid = creepage_grid();
+        let patches: [Patch<f64>; 4] =
+            std::array::from_fn(|c| tread_patch([0.2, 1.0, 5.0, 2.0][c], 3e4));
+        let p32: [Patch<f32>; 4] =
+            std::array::from_fn(|c| tread_patch([0.2, 1.0, 5.0, 2.0][c], 3e4));
+        let mut changed = 0;
+        for chunk in grid.chunks_exact(4) {
+            let c64 = [chunk[0], chunk[1], chunk[2], chunk[3]];
+            let batch = creep_forces_shaped_batch(&patches, &[shape; 4], &c64);
+            let batch32 = creep_forces_shaped_batch(&p32, &[s32; 4], &c64.map(cast));
+            for c in 0..4 {
+                assert_eq!(
+                    batch[c],
+                    creep_forces_shaped_portable(&patches[c], &shape, c64[c])
+                );
+                assert_eq!(batch[c], creep_forces_shaped(&patches[c], &shape, c64[c]));
+                assert_eq!(
+                    batch32[c],
+                    creep_forces_shaped_portable(&p32[c], &s32, cast(c64[c]))
+                );
+                assert!(
+                    batch[c].fx.hypot(batch[c].fy) <= 1.3 * 3e4,
+                    "{:?}",
+                    batch[c]
+                );
+                if batch[c] != creep_forces(&patches[c], c64[c]) {
+                    changed += 1;
+                }
+            }
+        }
+        assert!(changed > grid.len() / 2);
     }
 }
