@@ -10,6 +10,7 @@
 use super::layout::{ContactPair, WheelSide, SAMPLE_STEP};
 use super::search::{ContactSolution, GeometryError, WheelContact, WheelSlice};
 use crate::contact::elastic::{carry_load, LoadedContact, PatchLoad, Strip};
+use crate::contact::simplified::{PatchShape, SHAPE_SAMPLES};
 use crate::contact::Material;
 
 /// At most this many patches per wheel are kept (the most loaded; more are very rare).
@@ -365,4 +366,114 @@ pub fn elastic_patch_strips(
             out
         })
         .collect())
+}
+
+/// A loaded patch in the simplified kernel's compact form: its [`PatchShape`] over its
+/// equivalent ellipse, what [`crate::contact::simplified::creep_forces_shaped`] takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShapedPatch {
+    /// The shape over the ellipse below, forces and spin about the load centre.
+    pub shape: PatchShape<f64>,
+    /// Equivalent ellipse: `b` half the loaded band, `a` from the same area (those of
+    /// [`PatchSummary`]) [m].
+    pub semi_a: f64,
+    pub semi_b: f64,
+    /// Load centre along the profile surface (the load-weighted strip position) [m].
+    pub centre: f64,
+    /// Normal force of the patch: the sum of its strip loads [N].
+    pub normal_force: f64,
+}
+
+impl PatchStrips {
+    /// Total load of the patch's strips [N].
+    pub fn load(&self) -> f64 {
+        self.load.iter().sum()
+    }
+
+    /// The patch's [`PatchShape`] (`None` without a loaded strip of positive length).
+    ///
+    /// The band runs from the outer edge of the first loaded strip to that of the last; its
+    /// half-width is `b` and `t = (s - middle) / b`. Per strip: the half-length over the
+    /// ellipse's, `l / (a sqrt(1 - t^2)) - 1`, and the bound's factor that makes the
+    /// strip's parabolic traction bound carry the strip's own load `mu q` (`q` its load
+    /// per unit width): peak `3 mu q / (4 l)`, over `2 mu N / (pi a b)` and per unit
+    /// `l / a`, `3 pi a^2 b q / (8 N l^2)` (constant over a Kik–Piotrowski patch, whose
+    /// pressure peak is proportional to `l`), with `paraboloid = 0`. Each sample takes the
+    /// linear interpolation of these per-strip values at `t_k` (the outermost strip's value
+    /// beyond the outermost strip centres). The forces then refer to the load centre, the
+    /// point the patch's contact geometry describes.
+    pub fn shape(&self) -> Option<ShapedPatch> {
+        let loaded: Vec<usize> = (0..self.s.len())
+            .filter(|&k| self.load[k] > 0.0 && self.half_length[k] > 0.0 && self.width[k] > 0.0)
+            .collect();
+        let (&first, &last) = (loaded.first()?, loaded.last()?);
+        let lo = self.s[first] - 0.5 * self.width[first];
+        let hi = self.s[last] + 0.5 * self.width[last];
+        let (b, middle) = (0.5 * (hi - lo), 0.5 * (hi + lo));
+        let area: f64 = loaded
+            .iter()
+            .map(|&k| 2.0 * self.half_length[k] * self.width[k])
+            .sum();
+        let a = area / (std::f64::consts::PI * b);
+        let n: f64 = loaded.iter().map(|&k| self.load[k]).sum();
+        let centre = loaded
+            .iter()
+            .map(|&k| self.s[k] * self.load[k])
+            .sum::<f64>()
+            / n;
+        // Per loaded strip: t, length deviation, bound factor.
+        let per_strip: Vec<(f64, f64, f64)> = loaded
+            .iter()
+            .map(|&k| {
+                let t = (self.s[k] - middle) / b;
+                let l = self.half_length[k];
+                let ellipse = a * (1.0 - t * t).max(0.0).sqrt();
+                let q = self.load[k] / self.width[k];
+                let bound = 3.0 * std::f64::consts::PI * a * a * b * q / (8.0 * n * l * l);
+                (t, l / ellipse - 1.0, bound)
+            })
+            .collect();
+        let at = |t: f64| -> (f64, f64) {
+            let j = per_strip.partition_point(|p| p.0 < t);
+            if j == 0 {
+                let p = per_strip[0];
+                return (p.1, p.2);
+            }
+            if j == per_strip.len() {
+                let p = per_strip[j - 1];
+                return (p.1, p.2);
+            }
+            let (p, q) = (per_strip[j - 1], per_strip[j]);
+            let f = (t - p.0) / (q.0 - p.0);
+            (p.1 + f * (q.1 - p.1), p.2 + f * (q.2 - p.2))
+        };
+        let mut shape = PatchShape::ellipse();
+        shape.paraboloid = 0.0;
+        shape.offset = (middle - centre) / b;
+        for k in 0..SHAPE_SAMPLES {
+            let (length, bound) = at(PatchShape::<f64>::sample_position(k));
+            shape.length[k] = length;
+            shape.bound[k] = bound;
+        }
+        Some(ShapedPatch {
+            shape,
+            semi_a: a,
+            semi_b: b,
+            centre,
+            normal_force: n,
+        })
+    }
+}
+
+/// The patch of a wheel the shaped kernel describes: the one with the most load (`None`
+/// without patches). The model gives a wheel one contact for its creep forces; where a
+/// wheel has several patches (rare on S1002/UIC60 in the hunting band, e.g. tread and
+/// flange root at large lateral shifts), the dominant patch's shape stands for the wheel
+/// and the wheel's whole `mu N` goes into the kernel's [`Patch`](crate::contact::Patch)
+/// (the shape's bound scales with it), as the equivalent ellipse does today.
+pub fn dominant_patch(patches: &[PatchStrips]) -> Option<&PatchStrips> {
+    patches
+        .iter()
+        .filter(|p| p.load() > 0.0)
+        .max_by(|x, y| x.load().total_cmp(&y.load()))
 }
