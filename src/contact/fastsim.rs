@@ -252,6 +252,28 @@ pub fn fastsim_strips(
     creepage: Creepage<f64>,
     points: usize,
 ) -> Creep<f64> {
+    fastsim_strips_with_bound(
+        strips,
+        ellipse,
+        coefficients,
+        creepage,
+        points,
+        TractionBound::Elliptic,
+    )
+}
+
+/// [`fastsim_strips`] with the traction bound along each strip semi-elliptic
+/// ([`TractionBound::Elliptic`], the strip's own pressure: what [`fastsim_strips`] uses) or
+/// parabolic ([`TractionBound::Parabolic`], FASTSIM's law along the strip, peak
+/// `3 mu load / (4 half width)`: the same load as the strip's pressure).
+pub fn fastsim_strips_with_bound(
+    strips: &[PatchStrip],
+    ellipse: &Contact,
+    coefficients: CreepCoefficients,
+    creepage: Creepage<f64>,
+    points: usize,
+    bound: TractionBound,
+) -> Creep<f64> {
     let (a, b, g) = (ellipse.a, ellipse.b, ellipse.shear_modulus);
     let slopes = StickSlopes::new(creepage, coefficients, a, b, g);
     let per_xi = StickSlopes::xi_per_creepage(coefficients, a, g);
@@ -261,12 +283,20 @@ pub fn fastsim_strips(
         .filter(|s| s.half_length > 0.0 && s.width > 0.0)
     {
         let half = strip.half_length;
-        // Semi-elliptic pressure carrying the strip's load: peak 2 load / (π half width).
+        // Semi-elliptic pressure carrying the strip's load: peak 2 load / (π half width);
+        // the parabolic bound with the same load peaks 3π/8 higher.
         let peak = ellipse.mu * 2.0 * strip.load / (PI * half * strip.width);
+        let limit = |x: f64| {
+            let room = (1.0 - (x / half).powi(2)).max(0.0);
+            match bound {
+                TractionBound::Elliptic => peak * room.sqrt(),
+                TractionBound::Parabolic => 0.375 * PI * peak * room,
+            }
+        };
         let sums = march_strip(
             &slopes,
             slopes.xi + per_xi * strip.xi_offset - slopes.phi * strip.y,
-            &|x| peak * (1.0 - (x / half).powi(2)).max(0.0).sqrt(),
+            &limit,
             half,
             strip.y,
             points.max(1),

@@ -64,7 +64,8 @@ impl std::fmt::Display for ContactModel {
 }
 
 pub use fastsim::{
-    fastsim, fastsim_strips, Contact, FastsimConfig, FastsimResult, PatchStrip, TractionBound,
+    fastsim, fastsim_strips, fastsim_strips_with_bound, Contact, FastsimConfig, FastsimResult,
+    PatchStrip, TractionBound,
 };
 pub use hertz::{hertz_shape, load_from_approach, HertzEllipse, HertzShape, Material};
 pub use kalker::{creep_coefficients, CreepCoefficients};
