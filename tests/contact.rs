@@ -470,3 +470,159 @@ fn elliptic_bound_option_has_the_same_limits() {
     let elliptic = fastsim(&contact, mid, &config).unwrap().forces.fx;
     assert!((parabolic - elliptic).abs() > 1e-3 * mu_n);
 }
+
+/// The shaped kernel on the S1002/UIC60 elastic patches: both wheels at y_rel 0, 1 and 3 mm
+/// (the dominant patch; every pose here has one), the hunting range of creepages, against
+/// FASTSIM strip by strip on the true strips (400 points per strip, each strip its own
+/// half-length and load, no rolling-radius offsets) with the bound along each strip
+/// semi-elliptic (`fastsim_strips`, the strip's pressure) and parabolic (FASTSIM's law,
+/// what the kernel uses); the elliptic kernel on the equivalent ellipse for comparison.
+/// Prints the table; `cargo test --release --test contact shaped -- --nocapture`.
+#[test]
+fn shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches() {
+    use railstab::contact::{
+        creep_forces_shaped, fastsim_strips_with_bound, Material, PatchStrip, TractionBound,
+    };
+    use railstab::geometry::elastic::{dominant_patch, elastic_patch_strips};
+    use railstab::geometry::{ContactPair, ElasticSettings, TrackLayout, WheelSide};
+    use railstab::profile::{resolve, ProfileKind};
+    use rayon::prelude::*;
+
+    let wheel = resolve("s1002", ProfileKind::Wheel).unwrap();
+    let rail = resolve("uic60", ProfileKind::Rail).unwrap();
+    let pair = ContactPair::new(&wheel, &rail, TrackLayout::standard(0.375)).unwrap();
+    let settings = ElasticSettings::new(Material::from_shear_modulus(8e10, 0.3), 85_307.0);
+    let creeps = [-3e-2, -5e-3, -2e-3, -5e-4, 0.0, 3e-4, 1e-3, 3e-3, 1e-2];
+    let spins = [-5.0, -1.5, -0.3, 0.0, 0.5, 2.0, 5.0];
+    let mut grid = Vec::new();
+    for &xi in &creeps {
+        for &eta in &creeps {
+            for &phi in &spins {
+                grid.push(creepage(xi, eta, phi));
+            }
+        }
+    }
+    let mu = 0.3;
+    // Over the poses: the largest error of the shaped kernel (f64 or f32) and the largest
+    // ratio of its error to the ellipse's, against either reference.
+    let (mut worst_elliptic, mut worst_parabolic) = (0.0f64, 0.0f64);
+    let (mut ratio_elliptic, mut ratio_parabolic) = (0.0f64, 0.0f64);
+    for y in [0.0, 0.001, 0.003] {
+        let rigid = pair.solve(y, 0.0, 0.0).unwrap();
+        for side in [WheelSide::Left, WheelSide::Right] {
+            let patches = elastic_patch_strips(&pair, side, &rigid, y, 0.0, &settings).unwrap();
+            let total: f64 = patches.iter().map(|p| p.load()).sum();
+            let strips = dominant_patch(&patches).unwrap();
+            let shaped = strips.shape().unwrap();
+            let ellipse = Contact {
+                a: shaped.semi_a,
+                b: shaped.semi_b,
+                normal_force: shaped.normal_force,
+                shear_modulus: 8e10,
+                poisson: 0.3,
+                mu,
+            };
+            let coefficients = ellipse.coefficients().unwrap();
+            let (p64, p32) = (
+                ellipse.patch::<f64>(coefficients),
+                ellipse.patch::<f32>(coefficients),
+            );
+            let (s64, s32) = (shaped.shape, shaped.shape.cast::<f32>());
+            let true_strips: Vec<PatchStrip> = (0..strips.s.len())
+                .map(|k| PatchStrip {
+                    y: strips.s[k] - shaped.centre,
+                    width: strips.width[k],
+                    half_length: strips.half_length[k],
+                    load: strips.load[k],
+                    xi_offset: 0.0,
+                })
+                .collect();
+            let mu_n = mu * shaped.normal_force;
+            // Per creepage, |dF|/(mu N): shaped f64, shaped f32, ellipse against the
+            // semi-elliptic reference, then shaped f64, ellipse against the parabolic one.
+            let errors: Vec<[f64; 5]> = grid
+                .par_iter()
+                .map(|&c| {
+                    let reference = |bound| {
+                        fastsim_strips_with_bound(
+                            &true_strips,
+                            &ellipse,
+                            coefficients,
+                            c,
+                            400,
+                            bound,
+                        )
+                    };
+                    let (e, p) = (
+                        reference(TractionBound::Elliptic),
+                        reference(TractionBound::Parabolic),
+                    );
+                    let c32 = Creepage {
+                        xi: c.xi as f32,
+                        eta: c.eta as f32,
+                        phi: c.phi as f32,
+                    };
+                    let f = creep_forces_shaped(&p32, &s32, c32);
+                    let f32 = Creep {
+                        fx: f.fx as f64,
+                        fy: f.fy as f64,
+                        mz: f.mz as f64,
+                    };
+                    let (f64, plain) = (creep_forces_shaped(&p64, &s64, c), creep_forces(&p64, c));
+                    let d = |s: Creep<f64>, r: Creep<f64>| {
+                        (s.fx - r.fx).abs().max((s.fy - r.fy).abs()) / mu_n
+                    };
+                    [d(f64, e), d(f32, e), d(plain, e), d(f64, p), d(plain, p)]
+                })
+                .collect();
+            let worst = |i: usize| errors.iter().map(|e| e[i]).fold(0.0, f64::max);
+            let mean = |i: usize| errors.iter().map(|e| e[i]).sum::<f64>() / errors.len() as f64;
+            let pct = |x: f64| 100.0 * x;
+            println!(
+                "y_rel {:.0} mm {side:?}: {} patch(es), dominant {:.1}% of the load, {} strips, \
+                 a {:.2} b {:.2} mm, offset {:.3}, bound factor {:.3}",
+                y * 1e3,
+                patches.len(),
+                pct(shaped.normal_force / total),
+                true_strips.len(),
+                shaped.semi_a * 1e3,
+                shaped.semi_b * 1e3,
+                s64.offset,
+                s64.bound[SHAPE_MIDDLE],
+            );
+            println!(
+                "  vs semi-elliptic strips: max shaped f64 {:.2}% f32 {:.2}% ellipse {:.2}%, \
+                 mean shaped {:.2}% ellipse {:.2}%",
+                pct(worst(0)),
+                pct(worst(1)),
+                pct(worst(2)),
+                pct(mean(0)),
+                pct(mean(2))
+            );
+            println!(
+                "  vs parabolic strips: max shaped {:.2}% ellipse {:.2}%, mean shaped {:.2}% \
+                 ellipse {:.2}%",
+                pct(worst(3)),
+                pct(worst(4)),
+                pct(mean(3)),
+                pct(mean(4))
+            );
+            worst_elliptic = worst_elliptic.max(worst(0)).max(worst(1));
+            worst_parabolic = worst_parabolic.max(worst(3));
+            ratio_elliptic = ratio_elliptic.max(worst(0).max(worst(1)) / worst(2));
+            ratio_parabolic = ratio_parabolic.max(worst(3) / worst(4));
+        }
+    }
+    println!(
+        "worst shaped: {:.2}% of mu N ({ratio_elliptic:.2} of the ellipse's) against the \
+         semi-elliptic strips, {:.2}% ({ratio_parabolic:.2}) against the parabolic ones",
+        100.0 * worst_elliptic,
+        100.0 * worst_parabolic
+    );
+    // Measured: 8.0% (0.71), 2.6% (0.28).
+    assert!(worst_elliptic < 0.09 && ratio_elliptic < 0.8);
+    assert!(worst_parabolic < 0.03 && ratio_parabolic < 0.4);
+}
+
+/// Index of the middle sample of a patch shape.
+const SHAPE_MIDDLE: usize = railstab::contact::simplified::SHAPE_SAMPLES / 2;
