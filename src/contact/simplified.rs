@@ -66,6 +66,29 @@
 //!   max(limit, tiny))`, the same value as `max(max(size, limit), tiny)`, 5-8% faster).
 //!   The previous kernel (8 x 12 Gauss points with an exact slip-direction relaxation,
 //!   ~124 vector instructions per point) gave 3.1 M/s at 2.1% of mu N.
+//!
+//! # Non-elliptic patches ([`creep_forces_shaped`])
+//! The same kernel on a patch described by a [`PatchShape`]: per strip the half-length
+//! and the traction bound's peak interpolated (linearly, [`SHAPE_SAMPLES`] samples across
+//! the patch) from the shape instead of the ellipse's, and the band's middle offset from
+//! the point the forces refer to; the flexibilities, coefficients and units stay the
+//! equivalent ellipse's ([`Patch`]). The strip layout (split line, Gauss strips, cells,
+//! extrapolation) is unchanged, the interpolation adds a fixed `2 x SHAPE_SAMPLES`
+//! multiply-adds per strip lane to the setup, and [`PatchShape::ellipse`] is the elliptic
+//! kernel bitwise. Built from an elastic patch's strips by
+//! [`PatchStrips::shape`](crate::geometry::elastic::PatchStrips::shape) (each strip's
+//! parabolic bound carrying the strip's own load). On the S1002/UIC60 patches (y_rel 0,
+//! 1, 3 mm, both wheels, the hunting range; `tests/contact.rs`,
+//! `shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches`) against strip-wise
+//! FASTSIM on the true strips: 1.0-2.6% of mu N with the reference's bound along each
+//! strip parabolic, as the kernel's (the elliptic kernel on the equivalent ellipse:
+//! 3.6-13.2%), and 4.8-8.0% against the semi-elliptic bound of the strips' pressure
+//! (ellipse: 10.0-13.8%), the difference being the bound's law along the strip.
+//! Cost (`benches/contact.rs`, the same 2-core VM under load, against the elliptic kernel
+//! in the same runs): f32 2.5 M/s one per call (elliptic 3.0), 3.2-3.8 M/s in batches of
+//! 4 (5.5-6.1); f64 1.7 M/s (2.0-2.1), 1.8-2.0 M/s (2.4-2.5). With 9 samples the setup
+//! is cheaper (f32 2.8 and 3.5 M/s) but the error against the parabolic strips doubles
+//! (5.1%), hence 17.
 
 // Lane loops `for j in 0..STRIPS` index several arrays in step, as the WGSL twin does.
 #![allow(clippy::needless_range_loop)]
@@ -260,16 +283,17 @@ impl<R: Real> PatchShape<R> {
     /// (what the kernel uses; for tests and callers).
     pub fn strip_at(&self, t: R) -> (R, R) {
         let c2 = max_of(R::one() - t * t, R::zero());
-        StripLaw::strip(self, t, c2)
+        let (half, bound) = StripLaw::strips(self, &[t; STRIPS], &[c2; STRIPS]);
+        (half[0], bound[0])
     }
 }
 
 /// How the kernel's strips get their half-length and bound: the ellipse (the code of the
 /// elliptic kernel, unchanged) or a [`PatchShape`].
 trait StripLaw<R: Real>: Copy {
-    /// Half-length over `a` and peak bound over the unit bound of the strip at `t`
-    /// (`c2 = 1 - t^2`, floored at 0).
-    fn strip(&self, t: R, c2: R) -> (R, R);
+    /// Half-length over `a` and peak bound over the unit bound of the strips at `t`
+    /// (`c2 = 1 - t^2`, floored at 0), lane by lane.
+    fn strips(&self, t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS]);
     /// Longitudinal stick slope at `t = 0` from the one at the reference point.
     fn slope_at_middle(&self, kx: R, ks_y: R) -> R;
     /// Lateral position over `b` from the reference point of the strip at `t`.
@@ -282,8 +306,8 @@ struct Ellipse;
 
 impl<R: Real> StripLaw<R> for Ellipse {
     #[inline(always)]
-    fn strip(&self, _t: R, c2: R) -> (R, R) {
-        (c2.sqrt(), c2)
+    fn strips(&self, _t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS]) {
+        (c2.map(|c| c.sqrt()), *c2)
     }
     #[inline(always)]
     fn slope_at_middle(&self, kx: R, _ks_y: R) -> R {
@@ -297,18 +321,28 @@ impl<R: Real> StripLaw<R> for Ellipse {
 
 impl<R: Real> StripLaw<R> for PatchShape<R> {
     #[inline(always)]
-    fn strip(&self, t: R, c2: R) -> (R, R) {
-        // Linear interpolation as a sum of hats max(0, 1 - |u - k|), u = (t + 1)(K - 1)/2.
-        let u = (t + R::one()) * R::of(0.5 * (SHAPE_SAMPLES - 1) as f64);
-        let (mut length, mut bound) = (R::zero(), R::zero());
+    fn strips(&self, t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS]) {
+        // Linear interpolation as a sum of hats max(0, 1 - |u - k|), u = (t + 1)(K - 1)/2,
+        // the sample loop outside, the lanes inside.
+        let scale = R::of(0.5 * (SHAPE_SAMPLES - 1) as f64);
+        let u = t.map(|t| (t + R::one()) * scale);
+        let (mut length, mut bound) = ([R::zero(); STRIPS], [R::zero(); STRIPS]);
         for k in 0..SHAPE_SAMPLES {
-            let d = u - R::of(k as f64);
-            let hat = max_of(R::one() - max_of(d, -d), R::zero());
-            length += self.length[k] * hat;
-            bound += self.bound[k] * hat;
+            let (node, dl, db) = (R::of(k as f64), self.length[k], self.bound[k]);
+            for j in 0..STRIPS {
+                let d = u[j] - node;
+                let hat = max_of(R::one() - max_of(d, -d), R::zero());
+                length[j] += dl * hat;
+                bound[j] += db * hat;
+            }
         }
-        let half = c2.sqrt() * (R::one() + length);
-        (half, self.paraboloid * c2 + half * bound)
+        let mut half = [R::zero(); STRIPS];
+        let mut peak = [R::zero(); STRIPS];
+        for j in 0..STRIPS {
+            half[j] = c2[j].sqrt() * (R::one() + length[j]);
+            peak[j] = self.paraboloid * c2[j] + half[j] * bound[j];
+        }
+        (half, peak)
     }
     #[inline(always)]
     fn slope_at_middle(&self, kx: R, ks_y: R) -> R {
@@ -434,19 +468,22 @@ fn strips<R: Real, S: StripLaw<R>>(k: &Scaled<R>, shape: &S) -> Strips<R> {
     // [lo, lo + len] with lo = t_split (upper group) or -1 (lower), written as the
     // branch-free `lo = A t_split + B`, `len = C t_split + D` with per-strip constants.
     let t_split = split_point(-kx, k.ks_y, one);
+    let (mut t, mut c2, mut len) = (zero, zero, zero);
     for j in 0..STRIPS {
-        let [lo_a, lo_b, len_c, len_d, frac, weight] = STRIP_LAYOUT[j];
+        let [lo_a, lo_b, len_c, len_d, frac, _] = STRIP_LAYOUT[j];
         let lo = R::of(lo_a) * t_split + R::of(lo_b);
-        let len = R::of(len_c) * t_split + R::of(len_d);
-        let t = lo + len * R::of(frac);
-        let c2 = max_of(one - t * t, R::zero());
-        let (half, bound) = shape.strip(t, c2);
-        st.t[j] = shape.position(t);
-        st.half[j] = half;
-        st.slope_x[j] = kx - k.ks_y * t;
-        st.spin_s[j] = k.ks_x * half;
-        st.bound[j] = k.fill * bound;
-        st.weight[j] = R::of(weight) * len * half;
+        len[j] = R::of(len_c) * t_split + R::of(len_d);
+        t[j] = lo + len[j] * R::of(frac);
+        c2[j] = max_of(one - t[j] * t[j], R::zero());
+    }
+    let (half, bound) = shape.strips(&t, &c2);
+    for j in 0..STRIPS {
+        st.t[j] = shape.position(t[j]);
+        st.half[j] = half[j];
+        st.slope_x[j] = kx - k.ks_y * t[j];
+        st.spin_s[j] = k.ks_x * half[j];
+        st.bound[j] = k.fill * bound[j];
+        st.weight[j] = R::of(STRIP_LAYOUT[j][5]) * len[j] * half[j];
     }
     st
 }
