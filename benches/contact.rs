@@ -1,11 +1,15 @@
 //! Evaluations per second of the contact kernels on one core: the reference FASTSIM (f64,
 //! default 64 x 400 grid) and the fixed-grid GPU kernel in f32 and f64, one contact per call
 //! and four per call (dispatched: AVX-512VL or AVX where the CPU has it; portable: the
-//! baseline-target build).
+//! baseline-target build); the shaped kernel (a non-elliptic patch) likewise.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
-use railstab::contact::simplified::{creep_forces_batch, creep_forces_portable};
-use railstab::contact::{creep_forces, fastsim, Contact, Creepage, FastsimConfig, Patch};
+use railstab::contact::simplified::{
+    creep_forces_batch, creep_forces_portable, creep_forces_shaped_batch, SHAPE_SAMPLES,
+};
+use railstab::contact::{
+    creep_forces, creep_forces_shaped, fastsim, Contact, Creepage, FastsimConfig, Patch, PatchShape,
+};
 use railstab::Real;
 
 /// A spread of creepages over the hunting range (adhesion, partial slip, full slip, spin).
@@ -78,6 +82,53 @@ fn bench_batch<R: Real>(c: &mut Criterion, name: &str) {
     });
 }
 
+/// A non-elliptic shape (longer strips on one side, off-centre band), as the elastic
+/// contact gives.
+fn lopsided_shape<R: Real>() -> PatchShape<R> {
+    let mut shape = PatchShape::<f64>::ellipse();
+    shape.paraboloid = 0.0;
+    shape.offset = -0.1;
+    for k in 0..SHAPE_SAMPLES {
+        let t = PatchShape::<f64>::sample_position(k);
+        shape.length[k] = 0.2 * t - 0.1 * t * t;
+        shape.bound[k] = 0.88;
+    }
+    shape.cast()
+}
+
+/// The shaped kernel, one contact per call.
+fn bench_shaped<R: Real>(c: &mut Criterion, name: &str) {
+    let shape = lopsided_shape::<R>();
+    bench_kernel::<R>(c, name, |patch, inputs| {
+        let mut sum = R::zero();
+        for &cr in inputs {
+            let f = creep_forces_shaped(black_box(patch), black_box(&shape), black_box(cr));
+            sum += f.fx + f.fy + f.mz;
+        }
+        sum
+    });
+}
+
+/// The shaped kernel, four contacts per call.
+fn bench_shaped_batch<R: Real>(c: &mut Criterion, name: &str) {
+    let shape = lopsided_shape::<R>();
+    bench_kernel::<R>(c, name, |patch, inputs| {
+        let mut sum = R::zero();
+        for four in inputs.chunks_exact(4) {
+            let creepages = [four[0], four[1], four[2], four[3]];
+            let forces = creep_forces_shaped_batch(
+                black_box(&[*patch; 4]),
+                black_box(&[shape; 4]),
+                black_box(&creepages),
+            );
+            for f in forces {
+                sum += f.fx + f.fy + f.mz;
+            }
+        }
+        sum
+    });
+}
+
 fn bench_reference(c: &mut Criterion) {
     let contact = contact();
     let inputs = creepages::<f64>(16);
@@ -106,6 +157,10 @@ fn benches(c: &mut Criterion) {
     bench_simplified::<f64>(c, "simplified_f64", creep_forces);
     bench_batch::<f32>(c, "simplified_f32_batch4");
     bench_batch::<f64>(c, "simplified_f64_batch4");
+    bench_shaped::<f32>(c, "shaped_f32");
+    bench_shaped::<f64>(c, "shaped_f64");
+    bench_shaped_batch::<f32>(c, "shaped_f32_batch4");
+    bench_shaped_batch::<f64>(c, "shaped_f64_batch4");
     // The baseline-target build (SSE2 on x86_64) that runs where AVX is missing.
     bench_simplified::<f32>(c, "simplified_f32_portable", creep_forces_portable);
     bench_simplified::<f64>(c, "simplified_f64_portable", creep_forces_portable);
