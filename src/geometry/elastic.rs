@@ -477,3 +477,63 @@ pub fn dominant_patch(patches: &[PatchStrips]) -> Option<&PatchStrips> {
         .filter(|p| p.load() > 0.0)
         .max_by(|x, y| x.load().total_cmp(&y.load()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An elliptic patch cut into `n` strips across: half-lengths `a sqrt(1 - t^2)`, Hertz's
+    /// semi-elliptic pressure (strip load `∝ 1 - t^2`) times `1 + tilt t`.
+    fn elliptic_strips(a: f64, b: f64, n: usize, tilt: f64) -> PatchStrips {
+        let width = 2.0 * b / n as f64;
+        let mut out = PatchStrips::default();
+        for k in 0..n {
+            let t = -1.0 + (k as f64 + 0.5) * 2.0 / n as f64;
+            out.s.push(0.02 + b * t);
+            out.width.push(width);
+            out.half_length.push(a * (1.0 - t * t).sqrt());
+            out.load
+                .push(1e4 * width * (1.0 - t * t) * (1.0 + tilt * t));
+            out.rolling_radius.push(0.46);
+        }
+        out
+    }
+
+    /// Hertz's ellipse gives the ellipse's half-lengths and a constant bound factor
+    /// `9 pi / 32` (each strip's parabolic bound carrying its semi-elliptic load), centred.
+    #[test]
+    fn hertz_ellipse_strips_give_the_ellipse_and_a_constant_bound() {
+        let (a, b) = (6e-3, 4e-3);
+        let shaped = elliptic_strips(a, b, 400, 0.0).shape().unwrap();
+        assert!((shaped.semi_b - b).abs() < 1e-15);
+        assert!((shaped.semi_a / a - 1.0).abs() < 1e-4, "{}", shaped.semi_a);
+        assert!(shaped.shape.offset.abs() < 1e-12 && (shaped.centre - 0.02).abs() < 1e-12);
+        assert_eq!(shaped.shape.paraboloid, 0.0);
+        let factor = 9.0 * std::f64::consts::PI / 32.0;
+        for k in 1..SHAPE_SAMPLES - 1 {
+            assert!(
+                shaped.shape.length[k].abs() < 1e-3,
+                "{k}: {:?}",
+                shaped.shape
+            );
+            assert!((shaped.shape.bound[k] / factor - 1.0).abs() < 1e-3, "{k}");
+        }
+    }
+
+    /// More load on the `+t` side moves the load centre there: the band's middle lies on
+    /// the `-t` side of it.
+    #[test]
+    fn offset_is_the_band_middle_from_the_load_centre() {
+        let b = 4e-3;
+        let shaped = elliptic_strips(6e-3, b, 400, 0.5).shape().unwrap();
+        // Centre of (1 - t^2)(1 + t/2) over [-1, 1]: (1/2) (4/15) / (4/3) = 0.1.
+        assert!(
+            (shaped.shape.offset + 0.1).abs() < 1e-4,
+            "{}",
+            shaped.shape.offset
+        );
+        assert!((shaped.centre - (0.02 + 0.1 * b)).abs() < 1e-7);
+        assert_eq!(dominant_patch(&[PatchStrips::default()]), None);
+        assert!(PatchStrips::default().shape().is_none());
+    }
+}
