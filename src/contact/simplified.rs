@@ -85,8 +85,8 @@
 //! 3.6-13.2%), and 4.8-8.0% against the semi-elliptic bound of the strips' pressure
 //! (ellipse: 10.0-13.8%), the difference being the bound's law along the strip.
 //! Cost (`benches/contact.rs`, the same 2-core VM under load, against the elliptic kernel
-//! in the same runs): f32 2.5 M/s one per call (elliptic 3.0), 3.2-3.8 M/s in batches of
-//! 4 (5.5-6.1); f64 1.7 M/s (2.0-2.1), 1.8-2.0 M/s (2.4-2.5). With 9 samples the setup
+//! in the same runs): f32 2.5 M/s one per call (elliptic 3.0), 3.2-4.4 M/s in batches of
+//! 4 (5.5-6.1); f64 1.7 M/s (2.0-2.1), 1.8-2.0 M/s (2.2-2.5). With 9 samples the setup
 //! is cheaper (f32 2.8 and 3.5 M/s) but the error against the parabolic strips doubles
 //! (5.1%), hence 17.
 
