@@ -64,11 +64,15 @@ impl std::fmt::Display for ContactModel {
 }
 
 pub use fastsim::{
-    fastsim, fastsim_strips, Contact, FastsimConfig, FastsimResult, PatchStrip, TractionBound,
+    fastsim, fastsim_strips, fastsim_strips_with_bound, Contact, FastsimConfig, FastsimResult,
+    PatchStrip, TractionBound,
 };
 pub use hertz::{hertz_shape, load_from_approach, HertzEllipse, HertzShape, Material};
 pub use kalker::{creep_coefficients, CreepCoefficients};
-pub use simplified::{creep_forces, creep_forces_batch, Patch};
+pub use simplified::{
+    creep_forces, creep_forces_batch, creep_forces_shaped, creep_forces_shaped_batch, Patch,
+    PatchShape,
+};
 
 /// Creepages in contact-local axes (see the module doc for signs).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
