@@ -24,7 +24,7 @@ use super::flow::Flow;
 use super::newton::{
     correct, orbit_jacobian, unknown_scales, Constraint, Converged, NewtonOptions, Point,
 };
-use super::orbit::{steps_for, Orbit};
+use super::orbit::{converge_at, steps_for, Orbit};
 use super::OrbitError;
 use nalgebra::{DMatrix, DVector};
 
@@ -101,16 +101,7 @@ pub fn follow_branch<F: Flow>(
     mut on_point: impl FnMut(&BranchPoint),
 ) -> Result<Branch, OrbitError> {
     let n = flow.dim();
-    let steps = steps_for(flow, guess.period, guess.param);
-    let first = correct(
-        flow,
-        guess,
-        steps,
-        Constraint::FixedParam,
-        true,
-        None,
-        &options.newton,
-    )?;
+    let first = converge_at(flow, guess, true, &options.newton)?;
     let scales = unknown_scales(flow, first.point.period);
     let mut seed = vec![0.0; n + 2];
     seed[n + 1] = options.direction.signum();

@@ -160,19 +160,14 @@ pub fn correct<F: Flow>(
     let mut end = run_one(flow, &point, steps)?;
     let mut residual = residual_vector(flow, &point, &end, constraint, &scales);
     let mut norm = scaled_norm(&residual, &scales, section);
-    // The linearisation in use, and whether it was taken at the current point.
-    let mut jacobian: Option<(Linearization, bool)> = chord.map(|l| (l.clone(), false));
+    // The linearisation kept from an earlier point (the chord), if any.
+    let mut kept: Option<Linearization> = chord.cloned();
     let mut jacobians = 0;
     let mut iteration = 0;
     loop {
         if norm < options.tolerance {
-            let linearization = match jacobian {
-                Some((l, true)) => l,
-                _ => {
-                    jacobians += 1;
-                    linearize(flow, &point, &end, steps, param_column, options)?
-                }
-            };
+            jacobians += 1;
+            let linearization = linearize(flow, &point, &end, steps, param_column, options)?;
             return Ok(Converged {
                 point,
                 steps,
@@ -189,8 +184,8 @@ pub fn correct<F: Flow>(
                 residual: norm,
             });
         }
-        let (linearization, fresh) = match jacobian.take() {
-            Some(j) => j,
+        let (linearization, fresh) = match kept.take() {
+            Some(l) => (l, false),
             None => {
                 jacobians += 1;
                 (
@@ -219,10 +214,10 @@ pub fn correct<F: Flow>(
                 // that does not halve the residual asks for a fresh one next.
                 let keep = chord.is_some() && trial_norm < 0.5 * norm;
                 (point, end, residual, norm) = (trial, trial_end, r, trial_norm);
-                jacobian = keep.then_some((linearization, false));
+                kept = keep.then_some(linearization);
             }
             // A stale linearisation may be the reason: retry with a fresh one.
-            None if !fresh => jacobian = None,
+            None if !fresh => {}
             None => {
                 return Err(OrbitError::NoDecrease {
                     param: point.param,

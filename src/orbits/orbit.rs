@@ -147,17 +147,27 @@ pub fn solve_orbit<F: Flow>(
     guess: &Point,
     options: &NewtonOptions,
 ) -> Result<Orbit, OrbitError> {
+    Orbit::of(flow, &converge_at(flow, guess, false, options)?)
+}
+
+/// Newton at the guess's parameter value with the steps per period of [`steps_for`] (with
+/// `param_column`, the linearisation includes `dphi/dp`).
+pub fn converge_at<F: Flow>(
+    flow: &F,
+    guess: &Point,
+    param_column: bool,
+    options: &NewtonOptions,
+) -> Result<Converged, OrbitError> {
     let steps = steps_for(flow, guess.period, guess.param);
-    let converged = correct(
+    correct(
         flow,
         guess,
         steps,
         Constraint::FixedParam,
-        false,
+        param_column,
         None,
         options,
-    )?;
-    Orbit::of(flow, &converged)
+    )
 }
 
 /// A guess of the orbit a trajectory from `start` settles on at `param`: integrated with the
