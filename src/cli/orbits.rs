@@ -17,7 +17,7 @@ use crate::orbits::{
 };
 use crate::report::orbits::{branch_series, DrawnOrbit};
 use crate::report::{svg, Panel};
-use crate::simulate::{Precision, RunCase, Simulation, StepSize};
+use crate::simulate::{Precision, RunCase, Simulation, StepSize, SPEED_RANGE_MPS};
 use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -84,13 +84,14 @@ impl OrbitsArgs {
     /// Checks the numbers before any work starts.
     fn validate(&self) -> Result<(), InputError> {
         let speed = |name: &str, v: f64| {
-            if v.is_finite() && (0.5..=150.0).contains(&v) {
+            let (lo, hi) = SPEED_RANGE_MPS;
+            if v.is_finite() && (lo..=hi).contains(&v) {
                 Ok(())
             } else {
                 Err(InputError::parameter(
                     name,
                     v,
-                    "expected a speed in [0.5, 150] m/s",
+                    format!("expected a speed in [{lo}, {hi}] m/s"),
                 ))
             }
         };

@@ -287,9 +287,17 @@ pub fn static_wheel_load(vehicle: &Vehicle) -> f64 {
         * vehicle.environment.gravity_m_per_s2
 }
 
+/// The speeds a run may have [m/s].
+pub const SPEED_RANGE_MPS: (f64, f64) = (0.5, 150.0);
+
 fn check_case(case: &RunCase) -> Result<(), InputError> {
     let checks = [
-        ("speed", case.speed_mps, 0.5, 150.0),
+        (
+            "speed",
+            case.speed_mps,
+            SPEED_RANGE_MPS.0,
+            SPEED_RANGE_MPS.1,
+        ),
         ("y0", case.y0_m, -0.012, 0.012),
         ("yaw0", case.yaw0_rad, -0.02, 0.02),
         ("distance", case.distance_m, 1.0, 1e6),
