@@ -7,7 +7,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use railstab::contact::elastic::{carry_load, hertzian_strips};
 use railstab::contact::Material;
-use railstab::geometry::elastic::elastic_wheel;
+use railstab::geometry::elastic::{elastic_wheel, WheelPose};
 use railstab::geometry::{
     ContactPair, ContactTables, ElasticSettings, TableGrid, TrackLayout, WheelSide,
 };
@@ -44,11 +44,16 @@ fn one_elastic_contact(c: &mut Criterion) {
     let settings = settings();
     for y in [0.0, 0.003, 0.0055] {
         let rigid = pair.solve(y, 0.0, 0.0).unwrap();
+        let pose = WheelPose {
+            pair: &pair,
+            side: WheelSide::Left,
+            solution: &rigid,
+            y_rel: y,
+            yaw: 0.0,
+        };
         c.bench_function(
             &format!("elastic contact one wheel y_rel {} mm", y * 1e3),
-            |b| {
-                b.iter(|| elastic_wheel(&pair, WheelSide::Left, &rigid, y, 0.0, &settings).unwrap())
-            },
+            |b| b.iter(|| elastic_wheel(&pose, &settings).unwrap()),
         );
     }
 }

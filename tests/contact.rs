@@ -483,7 +483,7 @@ fn shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches() {
     use railstab::contact::{
         creep_forces_shaped, fastsim_strips_with_bound, Material, PatchStrip, TractionBound,
     };
-    use railstab::geometry::elastic::{dominant_patch, elastic_patch_strips};
+    use railstab::geometry::elastic::{dominant_patch, elastic_patch_strips, WheelPose};
     use railstab::geometry::{ContactPair, ElasticSettings, TrackLayout, WheelSide};
     use railstab::profile::{resolve, ProfileKind};
     use rayon::prelude::*;
@@ -510,7 +510,14 @@ fn shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches() {
     for y in [0.0, 0.001, 0.003] {
         let rigid = pair.solve(y, 0.0, 0.0).unwrap();
         for side in [WheelSide::Left, WheelSide::Right] {
-            let patches = elastic_patch_strips(&pair, side, &rigid, y, 0.0, &settings).unwrap();
+            let pose = WheelPose {
+                pair: &pair,
+                side,
+                solution: &rigid,
+                y_rel: y,
+                yaw: 0.0,
+            };
+            let patches = elastic_patch_strips(&pose, &settings).unwrap();
             let total: f64 = patches.iter().map(|p| p.load()).sum();
             let strips = dominant_patch(&patches).unwrap();
             let shaped = strips.shape().unwrap();

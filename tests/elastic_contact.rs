@@ -326,10 +326,15 @@ fn equivalent_table_against_the_exact_elastic_contact_on_run_states() {
                     } else {
                         railstab::geometry::WheelSide::Right
                     };
-                    let exact = railstab::geometry::elastic::elastic_wheel(
-                        &pair, side, &rigid, y_rel, yaw, &settings,
-                    )
-                    .unwrap();
+                    let pose = railstab::geometry::elastic::WheelPose {
+                        pair: &pair,
+                        side,
+                        solution: &rigid,
+                        y_rel,
+                        yaw,
+                    };
+                    let exact =
+                        railstab::geometry::elastic::elastic_wheel(&pose, &settings).unwrap();
                     let (ea, eb) = exact.equivalent_ellipse();
                     let root = wheel.normal.cbrt();
                     let (ta, tb) = (e.coeff_a * root, e.coeff_b * root);
@@ -403,15 +408,21 @@ fn elastic_delta_r_is_resolved_by_the_table_grid() {
 #[ignore = "a measurement for the README (seconds)"]
 fn strip_wise_creep_forces_against_the_equivalent_ellipse() {
     use railstab::contact::{fastsim, fastsim_strips, Contact, FastsimConfig, PatchStrip};
-    use railstab::geometry::elastic::{elastic_patch_strips, elastic_wheel};
+    use railstab::geometry::elastic::{elastic_patch_strips, elastic_wheel, WheelPose};
     use railstab::geometry::WheelSide;
     let pair = nominal_pair();
     let settings = ElasticSettings::new(material(), WHEEL_LOAD);
     for y in [0.0, 0.0005, 0.001, 0.003] {
         let rigid = pair.solve(y, 0.0, 0.0).unwrap();
-        let wheel = elastic_wheel(&pair, WheelSide::Left, &rigid, y, 0.0, &settings).unwrap();
-        let patches =
-            elastic_patch_strips(&pair, WheelSide::Left, &rigid, y, 0.0, &settings).unwrap();
+        let pose = WheelPose {
+            pair: &pair,
+            side: WheelSide::Left,
+            solution: &rigid,
+            y_rel: y,
+            yaw: 0.0,
+        };
+        let wheel = elastic_wheel(&pose, &settings).unwrap();
+        let patches = elastic_patch_strips(&pose, &settings).unwrap();
         let (p, strips) = (&wheel.patches()[0], &patches[0]);
         let ellipse = Contact {
             a: p.semi_a,

@@ -111,19 +111,38 @@ struct Sliced {
     slices: Vec<Option<WheelSlice>>,
 }
 
-/// Strips of one wheel at the rigid pose of `solution` (gaps measured from the lowest; none
-/// sampled more than `gap_window` above it).
-fn strips_of(
-    pair: &ContactPair,
-    side: WheelSide,
-    solution: &ContactSolution,
-    y_rel: f64,
-    yaw: f64,
-    strip_width: f64,
-    gap_window: f64,
-) -> Sliced {
+/// One wheel at a rigid pose of its wheelset: the pair, the wheel, the shift and yaw, and
+/// the rigid contact solution there (its roll). What the elastic contact of a wheel is
+/// solved for.
+#[derive(Debug, Clone, Copy)]
+pub struct WheelPose<'a> {
+    pub pair: &'a ContactPair,
+    pub side: WheelSide,
+    pub solution: &'a ContactSolution,
+    pub y_rel: f64,
+    pub yaw: f64,
+}
+
+impl WheelPose<'_> {
+    /// The wheel's contact quantities at slice `slice` of this pose.
+    fn describe(&self, slice: &WheelSlice) -> WheelContact {
+        self.pair
+            .describe_slice(self.side, self.y_rel, self.yaw, self.solution.roll, slice)
+    }
+}
+
+/// Strips of one wheel at its rigid pose (gaps measured from the lowest; none sampled more
+/// than `gap_window` above it).
+fn strips_of(pose: &WheelPose<'_>, strip_width: f64, gap_window: f64) -> Sliced {
     let stride = ((strip_width / SAMPLE_STEP).round() as usize).max(1);
-    let slices = pair.wheel_slices(side, y_rel, yaw, solution.roll, stride, gap_window);
+    let slices = pose.pair.wheel_slices(
+        pose.side,
+        pose.y_rel,
+        pose.yaw,
+        pose.solution.roll,
+        stride,
+        gap_window,
+    );
     let lowest = slices
         .iter()
         .flatten()
@@ -231,36 +250,28 @@ fn summarise(
     }
 }
 
-/// The strips of wheel `side` at the rigid pose and the patches carrying the load: solved in
+/// The strips of the wheel at its rigid pose and the patches carrying the load: solved in
 /// the first gap window, and again in a wider one if the approach reaches it (strips above
 /// the window cannot touch at a shallower approach, so the solution is the same as with
 /// every strip).
 fn solve(
-    pair: &ContactPair,
-    side: WheelSide,
-    solution: &ContactSolution,
-    y_rel: f64,
-    yaw: f64,
+    pose: &WheelPose<'_>,
     settings: &ElasticSettings,
 ) -> Result<(Sliced, LoadedContact), GeometryError> {
     let mut window = GAP_WINDOW;
     loop {
-        let sliced = strips_of(
-            pair,
-            side,
-            solution,
-            y_rel,
-            yaw,
-            settings.strip_width,
-            window,
-        );
+        let sliced = strips_of(pose, settings.strip_width, window);
         let loaded = carry_load(
             &sliced.strips,
             settings.wheel_load,
             settings.material,
             MAX_APPROACH,
         )
-        .map_err(|_| GeometryError::NoOverlap { side, y_rel, yaw })?;
+        .map_err(|_| GeometryError::NoOverlap {
+            side: pose.side,
+            y_rel: pose.y_rel,
+            yaw: pose.yaw,
+        })?;
         if loaded.approach < window - WINDOW_MARGIN || window >= MAX_APPROACH {
             return Ok((sliced, loaded));
         }
@@ -268,26 +279,18 @@ fn solve(
     }
 }
 
-/// The elastic contact of wheel `side` at the rigid pose `solution` (of `y_rel`, `yaw`)
-/// carrying `settings.wheel_load` vertically.
+/// The elastic contact of the wheel at its rigid pose, carrying `settings.wheel_load`
+/// vertically.
 pub fn elastic_wheel(
-    pair: &ContactPair,
-    side: WheelSide,
-    solution: &ContactSolution,
-    y_rel: f64,
-    yaw: f64,
+    pose: &WheelPose<'_>,
     settings: &ElasticSettings,
 ) -> Result<ElasticWheel, GeometryError> {
-    let (sliced, loaded) = solve(pair, side, solution, y_rel, yaw, settings)?;
+    let (sliced, loaded) = solve(pose, settings)?;
     let mut summaries: Vec<PatchSummary> = loaded
         .patches
         .iter()
         .filter(|p| p.normal_force > 0.0)
-        .map(|p| {
-            summarise(p, &sliced, &|s| {
-                pair.describe_slice(side, y_rel, yaw, solution.roll, s)
-            })
-        })
+        .map(|p| summarise(p, &sliced, &|s| pose.describe(s)))
         .collect();
     if summaries.len() > MAX_PATCHES {
         summaries.sort_by(|a, b| b.normal_force.total_cmp(&a.normal_force));
@@ -317,9 +320,16 @@ pub fn elastic_wheelset(
     yaw: f64,
     settings: &ElasticSettings,
 ) -> Result<[ElasticWheel; 2], GeometryError> {
+    let pose = |side| WheelPose {
+        pair,
+        side,
+        solution,
+        y_rel,
+        yaw,
+    };
     Ok([
-        elastic_wheel(pair, WheelSide::Left, solution, y_rel, yaw, settings)?,
-        elastic_wheel(pair, WheelSide::Right, solution, y_rel, yaw, settings)?,
+        elastic_wheel(&pose(WheelSide::Left), settings)?,
+        elastic_wheel(&pose(WheelSide::Right), settings)?,
     ])
 }
 
@@ -335,17 +345,13 @@ pub struct PatchStrips {
     pub rolling_radius: Vec<f64>,
 }
 
-/// The loaded patches of wheel `side` at the rigid pose `solution`, strip by strip (the same
-/// solution as [`elastic_wheel`]).
+/// The loaded patches of the wheel at its rigid pose, strip by strip (the same solution as
+/// [`elastic_wheel`]).
 pub fn elastic_patch_strips(
-    pair: &ContactPair,
-    side: WheelSide,
-    solution: &ContactSolution,
-    y_rel: f64,
-    yaw: f64,
+    pose: &WheelPose<'_>,
     settings: &ElasticSettings,
 ) -> Result<Vec<PatchStrips>, GeometryError> {
-    let (sliced, loaded) = solve(pair, side, solution, y_rel, yaw, settings)?;
+    let (sliced, loaded) = solve(pose, settings)?;
     Ok(loaded
         .patches
         .iter()
@@ -355,7 +361,7 @@ pub fn elastic_patch_strips(
             for (k, (&load, &half)) in p.loads.iter().zip(&p.half_length).enumerate() {
                 let i = p.first + k;
                 if let (true, Some(slice)) = (load > 0.0, &sliced.slices[i]) {
-                    let contact = pair.describe_slice(side, y_rel, yaw, solution.roll, slice);
+                    let contact = pose.describe(slice);
                     out.s.push(sliced.strips[i].s);
                     out.width.push(sliced.strips[i].width);
                     out.half_length.push(half);
