@@ -1,11 +1,11 @@
-// fastsim.wgsl: the simplified FASTSIM kernel in f32, the twin of
-// `contact::simplified::creep_forces` (src/contact/simplified.rs; its module doc explains
+// fastsim.wgsl: the simplified FASTSIM kernel in f32 on a shaped patch, the twin of
+// `contact::simplified::creep_forces_shaped` (src/contact/simplified.rs; its module doc explains
 // the grid, the Richardson extrapolation and the dimensionless form). Same operations in
 // the same order: the CPU marches the 8 strips as vector lanes and interleaves the fine
 // and the coarse march cell by cell; a GPU thread marches each strip to its end, its fine
 // and coarse cells interleaved in the same order, which is the same arithmetic; the strip
 // contributions are then added in the CPU's order.
-// Host wrapper: src/ensemble/gpu/fastsim.rs.
+// Host wrapper: the probe `probe_creep` (src/ensemble/gpu/probe.rs); the model calls it.
 
 struct Patch {
     a: f32,
@@ -86,7 +86,31 @@ struct FsStrip {
     weight: f32,
 }
 
-fn fs_strip(k: FsScaled, j: u32, t_split: f32) -> FsStrip {
+// The shape of a non-elliptic patch (`PatchShape`): paraboloid weight, offset of the band's
+// middle, and the strip half-length and bound samples at t_k = -1 + k / 8.
+const FS_SHAPE_SAMPLES: u32 = 17u;
+
+struct PatchShape {
+    paraboloid: f32,
+    offset: f32,
+    length: array<f32, FS_SHAPE_SAMPLES>,
+    bound: array<f32, FS_SHAPE_SAMPLES>,
+}
+
+// Hat function of sample k at t: max(0, 1 - |u - k|), u = 8 (t + 1), with `u - k` formed
+// as `8 t + (8 - k)` (`shift`; exact product, one rounding), as the CPU forms it. This form
+// and `root + root * length` below leave the compiler no sum with a constant to regroup
+// (lavapipe regrouped `sqrt(c2) * (1.0 + length)` in some builds and not in others).
+fn fs_hat(t: f32, shift: f32) -> f32 {
+    let d = t * 8.0 + shift;
+    return max(1.0 - max(d, -d), 0.0);
+}
+
+// Strip j of the shaped patch (`strips` with `StripLaw for PatchShape`): position t in the
+// Gauss group on its side of the split, half-length and peak bound from the shape's samples
+// (linear interpolation as a sum of hats, `fs_hat`); `kx` is the longitudinal slope at
+// the band's middle.
+fn fs_strip(k: FsScaled, shape: PatchShape, kx: f32, j: u32, t_split: f32) -> FsStrip {
     // Upper group (j < 4): [t_split, 1]; lower group: [-1, t_split].
     let upper = j < 4u;
     let lo = select(-1.0, t_split, upper);
@@ -94,8 +118,70 @@ fn fs_strip(k: FsScaled, j: u32, t_split: f32) -> FsStrip {
     let weight = 0.5 * FS_STRIP_WEIGHTS[j % 4u];
     let t = lo + len * FS_STRIP_FRAC[j % 4u];
     let c2 = max(1.0 - t * t, 0.0);
-    let half = sqrt(c2);
-    return FsStrip(t, half, k.kx - k.ks_y * t, k.ks_x * half, k.fill * c2, weight * len * half);
+    let position = t + shape.offset;
+    // The 17 samples written out with constant indices: read through a loop index, the
+    // array (a function argument) is spilled to private memory, and there lavapipe mixed
+    // up the invocations of a batch (one case's result then depended on the other cases
+    // in its dispatch; `batch_split_into_chunks_equals_one_chunk_per_case`).
+    var length = 0.0;
+    var bound = 0.0;
+    var hat = 0.0;
+    hat = fs_hat(t, 8.0);
+    length = length + shape.length[0] * hat;
+    bound = bound + shape.bound[0] * hat;
+    hat = fs_hat(t, 7.0);
+    length = length + shape.length[1] * hat;
+    bound = bound + shape.bound[1] * hat;
+    hat = fs_hat(t, 6.0);
+    length = length + shape.length[2] * hat;
+    bound = bound + shape.bound[2] * hat;
+    hat = fs_hat(t, 5.0);
+    length = length + shape.length[3] * hat;
+    bound = bound + shape.bound[3] * hat;
+    hat = fs_hat(t, 4.0);
+    length = length + shape.length[4] * hat;
+    bound = bound + shape.bound[4] * hat;
+    hat = fs_hat(t, 3.0);
+    length = length + shape.length[5] * hat;
+    bound = bound + shape.bound[5] * hat;
+    hat = fs_hat(t, 2.0);
+    length = length + shape.length[6] * hat;
+    bound = bound + shape.bound[6] * hat;
+    hat = fs_hat(t, 1.0);
+    length = length + shape.length[7] * hat;
+    bound = bound + shape.bound[7] * hat;
+    hat = fs_hat(t, 0.0);
+    length = length + shape.length[8] * hat;
+    bound = bound + shape.bound[8] * hat;
+    hat = fs_hat(t, -1.0);
+    length = length + shape.length[9] * hat;
+    bound = bound + shape.bound[9] * hat;
+    hat = fs_hat(t, -2.0);
+    length = length + shape.length[10] * hat;
+    bound = bound + shape.bound[10] * hat;
+    hat = fs_hat(t, -3.0);
+    length = length + shape.length[11] * hat;
+    bound = bound + shape.bound[11] * hat;
+    hat = fs_hat(t, -4.0);
+    length = length + shape.length[12] * hat;
+    bound = bound + shape.bound[12] * hat;
+    hat = fs_hat(t, -5.0);
+    length = length + shape.length[13] * hat;
+    bound = bound + shape.bound[13] * hat;
+    hat = fs_hat(t, -6.0);
+    length = length + shape.length[14] * hat;
+    bound = bound + shape.bound[14] * hat;
+    hat = fs_hat(t, -7.0);
+    length = length + shape.length[15] * hat;
+    bound = bound + shape.bound[15] * hat;
+    hat = fs_hat(t, -8.0);
+    length = length + shape.length[16] * hat;
+    bound = bound + shape.bound[16] * hat;
+    let root = sqrt(c2);
+    let half = root + root * length;
+    let peak = shape.paraboloid * c2 + half * bound;
+    return FsStrip(position, half, kx - k.ks_y * t, k.ks_x * half, k.fill * peak,
+                   weight * len * half);
 }
 
 // Cell i of a march over n cells (`cells` in simplified.rs): centre s, 1 - s^2, the step's
@@ -151,16 +237,19 @@ fn fs_marches(st: FsStrip, ky: f32) -> vec3<f32> {
     return d;
 }
 
-// Creep forces (fx, fy, mz) of the rail on the wheel, contact axes (`creep_forces`).
-fn creep_forces(pt: Patch, xi: f32, eta: f32, phi: f32) -> vec3<f32> {
+// Creep forces (fx, fy, mz) of the rail on the wheel, contact axes, on a patch of shape
+// `shape` over the ellipse of `pt` (`creep_forces_shaped`; with the ellipse's shape, paraboloid 1
+// and no samples, the elliptic `creep_forces`).
+fn creep_forces(pt: Patch, shape: PatchShape, xi: f32, eta: f32, phi: f32) -> vec3<f32> {
     let k = fs_scaled(pt, xi, eta, phi);
-    let t_split = fs_split_point(-k.kx, k.ks_y, 1.0);
+    let kx = k.kx - k.ks_y * shape.offset;
+    let t_split = fs_split_point(-kx, k.ks_y, 1.0);
     let h = 2.0 * FS_COARSE_INV;
     var fx = 0.0;
     var fy = 0.0;
     var mz = 0.0;
     for (var j = 0u; j < FS_STRIPS; j++) {
-        let st = fs_strip(k, j, t_split);
+        let st = fs_strip(k, shape, kx, j, t_split);
         let diff = fs_marches(st, k.ky);
         let ix = h * diff.x;
         let iy = h * diff.y;

@@ -75,7 +75,7 @@ fn wheel_force(p: Params, e: WheelEntry, sample: TableSample, sigma: f32, rail_z
     let load_root = cube_root(normal);
     let pt = Patch(e.coeff_a * load_root, e.coeff_b * load_root, p.friction * normal,
                       p.shear_modulus, e.c11, e.c22, e.c23);
-    let creep = creep_forces(pt, xi, eta, phi);
+    let creep = creep_forces(pt, e.shape, xi, eta, phi);
     return vec4<f32>(normal, creep);
 }
 

@@ -3,10 +3,12 @@
 //
 // The table is `ENTRY_FIELDS` f32 per (yaw, y_rel) entry, yaw-major: roll, height shift,
 // then both wheels (rolling radius, contact angle, arm, lead, approach, coeff_a, coeff_b,
-// c11, c22, c23).
+// c11, c22, c23, then the patch shape: paraboloid, offset, 17 length and 17 bound samples;
+// `PatchShape` of fastsim.wgsl, the stage before this one).
 
-const ENTRY_FIELDS: u32 = 22u;
-const WHEEL_FIELDS: u32 = 10u;
+const ENTRY_FIELDS: u32 = 94u;
+const WHEEL_FIELDS: u32 = 46u;
+const SHAPE_BASE: u32 = 10u;
 
 struct TableInfo {
     y_min: f32,
@@ -33,6 +35,7 @@ struct WheelEntry {
     c11: f32,
     c22: f32,
     c23: f32,
+    shape: PatchShape,
 }
 
 struct TableSample {
@@ -72,6 +75,50 @@ fn table_field(c: TableWeights, f: u32) -> f32 {
         + table_data[c.e10 + f] * c.w10 + table_data[c.e11 + f] * c.w11;
 }
 
+// The shape's fields, each interpolated; built from constant-index elements, as fs_strip
+// reads them (no private array indexed dynamically: see fs_strip).
+fn table_shape(c: TableWeights, base: u32) -> PatchShape {
+    let length = array<f32, FS_SHAPE_SAMPLES>(
+        table_field(c, base + 2u),
+        table_field(c, base + 3u),
+        table_field(c, base + 4u),
+        table_field(c, base + 5u),
+        table_field(c, base + 6u),
+        table_field(c, base + 7u),
+        table_field(c, base + 8u),
+        table_field(c, base + 9u),
+        table_field(c, base + 10u),
+        table_field(c, base + 11u),
+        table_field(c, base + 12u),
+        table_field(c, base + 13u),
+        table_field(c, base + 14u),
+        table_field(c, base + 15u),
+        table_field(c, base + 16u),
+        table_field(c, base + 17u),
+        table_field(c, base + 18u),
+    );
+    let bound = array<f32, FS_SHAPE_SAMPLES>(
+        table_field(c, base + 19u),
+        table_field(c, base + 20u),
+        table_field(c, base + 21u),
+        table_field(c, base + 22u),
+        table_field(c, base + 23u),
+        table_field(c, base + 24u),
+        table_field(c, base + 25u),
+        table_field(c, base + 26u),
+        table_field(c, base + 27u),
+        table_field(c, base + 28u),
+        table_field(c, base + 29u),
+        table_field(c, base + 30u),
+        table_field(c, base + 31u),
+        table_field(c, base + 32u),
+        table_field(c, base + 33u),
+        table_field(c, base + 34u),
+        table_field(c, base + 35u),
+    );
+    return PatchShape(table_field(c, base), table_field(c, base + 1u), length, bound);
+}
+
 fn table_wheel(c: TableWeights, base: u32) -> WheelEntry {
     return WheelEntry(
         table_field(c, base),
@@ -84,6 +131,7 @@ fn table_wheel(c: TableWeights, base: u32) -> WheelEntry {
         table_field(c, base + 7u),
         table_field(c, base + 8u),
         table_field(c, base + 9u),
+        table_shape(c, base + SHAPE_BASE),
     );
 }
 

@@ -471,6 +471,85 @@ fn elliptic_bound_option_has_the_same_limits() {
     assert!((parabolic - elliptic).abs() > 1e-3 * mu_n);
 }
 
+/// The nominal S1002/UIC60 pair and the elastic settings of the HSFV1 static wheel load.
+fn nominal_elastic_pair() -> (
+    railstab::geometry::ContactPair,
+    railstab::geometry::ElasticSettings,
+) {
+    use railstab::contact::Material;
+    use railstab::geometry::{ContactPair, ElasticSettings, TrackLayout};
+    use railstab::profile::{resolve, ProfileKind};
+    let wheel = resolve("s1002", ProfileKind::Wheel).unwrap();
+    let rail = resolve("uic60", ProfileKind::Rail).unwrap();
+    let pair = ContactPair::new(&wheel, &rail, TrackLayout::standard(0.375)).unwrap();
+    let settings = ElasticSettings::new(Material::from_shear_modulus(8e10, 0.3), 85_307.0);
+    (pair, settings)
+}
+
+/// One wheel's dominant elastic patch at (y_rel, yaw 0) on a pair: its loaded strips as the
+/// strip-wise reference takes them (about the load centre, no rolling-radius offsets), the
+/// shaped kernel's form, the equivalent ellipse and its coefficients.
+struct ElasticPatchCase {
+    strips: Vec<railstab::contact::PatchStrip>,
+    shaped: railstab::geometry::elastic::ShapedPatch,
+    ellipse: Contact,
+    coefficients: railstab::contact::CreepCoefficients,
+    /// Number of patches of the wheel and the dominant one's share of its load.
+    patches: usize,
+    share: f64,
+}
+
+impl ElasticPatchCase {
+    fn new(
+        pair: &railstab::geometry::ContactPair,
+        settings: &railstab::geometry::ElasticSettings,
+        y: f64,
+        side: railstab::geometry::WheelSide,
+        mu: f64,
+    ) -> ElasticPatchCase {
+        use railstab::contact::PatchStrip;
+        use railstab::geometry::elastic::{dominant_patch, elastic_patch_strips, WheelPose};
+        let rigid = pair.solve(y, 0.0, 0.0).unwrap();
+        let pose = WheelPose {
+            pair,
+            side,
+            solution: &rigid,
+            y_rel: y,
+            yaw: 0.0,
+        };
+        let patches = elastic_patch_strips(&pose, settings).unwrap();
+        let total: f64 = patches.iter().map(|p| p.load()).sum();
+        let strips = dominant_patch(&patches).unwrap();
+        let shaped = strips.shape().unwrap();
+        let ellipse = Contact {
+            a: shaped.semi_a,
+            b: shaped.semi_b,
+            normal_force: shaped.normal_force,
+            shear_modulus: 8e10,
+            poisson: 0.3,
+            mu,
+        };
+        let coefficients = ellipse.coefficients().unwrap();
+        let strips_about_centre = (0..strips.s.len())
+            .map(|k| PatchStrip {
+                y: strips.s[k] - shaped.centre,
+                width: strips.width[k],
+                half_length: strips.half_length[k],
+                load: strips.load[k],
+                xi_offset: 0.0,
+            })
+            .collect();
+        ElasticPatchCase {
+            strips: strips_about_centre,
+            shaped,
+            ellipse,
+            coefficients,
+            patches: patches.len(),
+            share: shaped.normal_force / total,
+        }
+    }
+}
+
 /// The shaped kernel on the S1002/UIC60 elastic patches: both wheels at y_rel 0, 1 and 3 mm
 /// (the dominant patch; every pose here has one), the hunting range of creepages, against
 /// FASTSIM strip by strip on the true strips (400 points per strip, each strip its own
@@ -480,18 +559,11 @@ fn elliptic_bound_option_has_the_same_limits() {
 /// Prints the table; `cargo test --release --test contact shaped -- --nocapture`.
 #[test]
 fn shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches() {
-    use railstab::contact::{
-        creep_forces_shaped, fastsim_strips_with_bound, Material, PatchStrip, TractionBound,
-    };
-    use railstab::geometry::elastic::{dominant_patch, elastic_patch_strips, WheelPose};
-    use railstab::geometry::{ContactPair, ElasticSettings, TrackLayout, WheelSide};
-    use railstab::profile::{resolve, ProfileKind};
+    use railstab::contact::{creep_forces_shaped, fastsim_strips_with_bound, TractionBound};
+    use railstab::geometry::WheelSide;
     use rayon::prelude::*;
 
-    let wheel = resolve("s1002", ProfileKind::Wheel).unwrap();
-    let rail = resolve("uic60", ProfileKind::Rail).unwrap();
-    let pair = ContactPair::new(&wheel, &rail, TrackLayout::standard(0.375)).unwrap();
-    let settings = ElasticSettings::new(Material::from_shear_modulus(8e10, 0.3), 85_307.0);
+    let (pair, settings) = nominal_elastic_pair();
     let creeps = [-3e-2, -5e-3, -2e-3, -5e-4, 0.0, 3e-4, 1e-3, 3e-3, 1e-2];
     let spins = [-5.0, -1.5, -0.3, 0.0, 0.5, 2.0, 5.0];
     let mut grid = Vec::new();
@@ -508,42 +580,15 @@ fn shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches() {
     let (mut worst_elliptic, mut worst_parabolic) = (0.0f64, 0.0f64);
     let (mut ratio_elliptic, mut ratio_parabolic) = (0.0f64, 0.0f64);
     for y in [0.0, 0.001, 0.003] {
-        let rigid = pair.solve(y, 0.0, 0.0).unwrap();
         for side in [WheelSide::Left, WheelSide::Right] {
-            let pose = WheelPose {
-                pair: &pair,
-                side,
-                solution: &rigid,
-                y_rel: y,
-                yaw: 0.0,
-            };
-            let patches = elastic_patch_strips(&pose, &settings).unwrap();
-            let total: f64 = patches.iter().map(|p| p.load()).sum();
-            let strips = dominant_patch(&patches).unwrap();
-            let shaped = strips.shape().unwrap();
-            let ellipse = Contact {
-                a: shaped.semi_a,
-                b: shaped.semi_b,
-                normal_force: shaped.normal_force,
-                shear_modulus: 8e10,
-                poisson: 0.3,
-                mu,
-            };
-            let coefficients = ellipse.coefficients().unwrap();
+            let case = ElasticPatchCase::new(&pair, &settings, y, side, mu);
+            let (shaped, ellipse, coefficients) = (&case.shaped, &case.ellipse, case.coefficients);
+            let true_strips = &case.strips;
             let (p64, p32) = (
                 ellipse.patch::<f64>(coefficients),
                 ellipse.patch::<f32>(coefficients),
             );
             let (s64, s32) = (shaped.shape, shaped.shape.cast::<f32>());
-            let true_strips: Vec<PatchStrip> = (0..strips.s.len())
-                .map(|k| PatchStrip {
-                    y: strips.s[k] - shaped.centre,
-                    width: strips.width[k],
-                    half_length: strips.half_length[k],
-                    load: strips.load[k],
-                    xi_offset: 0.0,
-                })
-                .collect();
             let mu_n = mu * shaped.normal_force;
             // Per creepage, |dF|/(mu N): shaped f64, shaped f32, ellipse against the
             // semi-elliptic reference, then shaped f64, ellipse against the parabolic one.
@@ -551,14 +596,7 @@ fn shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches() {
                 .par_iter()
                 .map(|&c| {
                     let reference = |bound| {
-                        fastsim_strips_with_bound(
-                            &true_strips,
-                            &ellipse,
-                            coefficients,
-                            c,
-                            400,
-                            bound,
-                        )
+                        fastsim_strips_with_bound(true_strips, ellipse, coefficients, c, 400, bound)
                     };
                     let (e, p) = (
                         reference(TractionBound::Elliptic),
@@ -589,8 +627,8 @@ fn shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches() {
                 "y_rel {:.0} mm {side:?}: {} patch(es), dominant {:.1}% of the load, {} strips, \
                  a {:.2} b {:.2} mm, offset {:.3}, bound factor {:.3}",
                 y * 1e3,
-                patches.len(),
-                pct(shaped.normal_force / total),
+                case.patches,
+                pct(case.share),
                 true_strips.len(),
                 shaped.semi_a * 1e3,
                 shaped.semi_b * 1e3,
@@ -626,10 +664,102 @@ fn shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches() {
         100.0 * worst_elliptic,
         100.0 * worst_parabolic
     );
-    // Measured: 8.0% (0.71), 2.6% (0.28).
+    // Measured: 8.0% (0.70), 2.3% (0.25).
     assert!(worst_elliptic < 0.09 && ratio_elliptic < 0.8);
     assert!(worst_parabolic < 0.03 && ratio_parabolic < 0.4);
 }
 
 /// Index of the middle sample of a patch shape.
 const SHAPE_MIDDLE: usize = railstab::contact::simplified::SHAPE_SAMPLES / 2;
+
+/// Linear creep stiffness about the creepages of a centred wheelset (no longitudinal or
+/// lateral creepage, the spin of the contact angle): what `linear` and the onset of hunting
+/// see. Central differences (δ = 2e-5) of the forces in ξ and η, on the S1002/UIC60 patches
+/// at y_rel 0 and 1 mm (both wheels) and spins 0, ±0.05, ±0.15 1/m, for the shaped kernel
+/// and the elliptic one on the equivalent ellipse, against strip-wise FASTSIM with the
+/// parabolic bound (the kernel's law, 400 points per strip). Each stiffness (∂fx/∂ξ, ∂fy/∂ξ,
+/// ∂fx/∂η, ∂fy/∂η) is compared relative to the reference's larger diagonal term. Prints the
+/// table: `cargo test --release --test contact stiffness -- --nocapture`.
+#[test]
+fn shaped_kernel_gives_the_strip_wise_creep_stiffness_about_the_centred_state() {
+    use railstab::contact::{creep_forces_shaped, fastsim_strips_with_bound, TractionBound};
+    use railstab::geometry::WheelSide;
+    use rayon::prelude::*;
+
+    let (pair, settings) = nominal_elastic_pair();
+    let mu = 0.3;
+    let delta = 2e-5;
+    let (mut worst_shaped, mut worst_ellipse, mut worst_no_spin) = (0.0f64, 0.0f64, 0.0f64);
+    for y in [0.0, 0.001] {
+        for side in [WheelSide::Left, WheelSide::Right] {
+            let case = ElasticPatchCase::new(&pair, &settings, y, side, mu);
+            let patch = case.ellipse.patch::<f64>(case.coefficients);
+            let shape = case.shaped.shape;
+            // [∂fx/∂ξ, ∂fy/∂ξ, ∂fx/∂η, ∂fy/∂η] of a force law at spin phi.
+            let stiffness = |force: &(dyn Fn(Creepage<f64>) -> Creep<f64> + Sync), phi: f64| {
+                let d = |dxi: f64, deta: f64| {
+                    let (p, m) = (
+                        force(creepage(dxi, deta, phi)),
+                        force(creepage(-dxi, -deta, phi)),
+                    );
+                    [(p.fx - m.fx) / (2.0 * delta), (p.fy - m.fy) / (2.0 * delta)]
+                };
+                let ([kxx, kyx], [kxy, kyy]) = (d(delta, 0.0), d(0.0, delta));
+                [kxx, kyx, kxy, kyy]
+            };
+            let reference = |c| {
+                fastsim_strips_with_bound(
+                    &case.strips,
+                    &case.ellipse,
+                    case.coefficients,
+                    c,
+                    400,
+                    TractionBound::Parabolic,
+                )
+            };
+            let rows: Vec<(f64, [f64; 4], f64, f64)> = [-0.15, -0.05, 0.0, 0.05, 0.15]
+                .par_iter()
+                .map(|&phi| {
+                    let r = stiffness(&reference, phi);
+                    let s = stiffness(&|c| creep_forces_shaped(&patch, &shape, c), phi);
+                    let e = stiffness(&|c| creep_forces(&patch, c), phi);
+                    let scale = r[0].abs().max(r[3].abs());
+                    let err = |k: [f64; 4]| {
+                        (0..4)
+                            .map(|i| (k[i] - r[i]).abs() / scale)
+                            .fold(0.0, f64::max)
+                    };
+                    (phi, r, err(s), err(e))
+                })
+                .collect();
+            for (phi, r, es, ee) in rows {
+                println!(
+                    "y_rel {:.0} mm {side:?} spin {phi:+.2}/m: reference [{:.3e} {:.3e} {:.3e} \
+                     {:.3e}] N, shaped off by {:.2}%, ellipse by {:.2}%",
+                    y * 1e3,
+                    r[0],
+                    r[1],
+                    r[2],
+                    r[3],
+                    100.0 * es,
+                    100.0 * ee
+                );
+                worst_shaped = worst_shaped.max(es);
+                worst_ellipse = worst_ellipse.max(ee);
+                if phi == 0.0 {
+                    worst_no_spin = worst_no_spin.max(es);
+                }
+            }
+        }
+    }
+    println!(
+        "worst: shaped {:.2}% ({:.2}% without spin), ellipse {:.2}% of the reference's \
+         stiffness",
+        100.0 * worst_shaped,
+        100.0 * worst_no_spin,
+        100.0 * worst_ellipse
+    );
+    // Measured: shaped 5.23% (0.85% without spin; the spin's partial slip lowers ∂fx/∂ξ
+    // 5% more than the 210 strips do), ellipse 5.60%.
+    assert!(worst_shaped < 0.06 && worst_no_spin < 0.01);
+}

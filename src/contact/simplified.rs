@@ -253,6 +253,13 @@ pub struct PatchShape<R> {
     pub offset: R,
 }
 
+impl<R: Real> Default for PatchShape<R> {
+    /// The ellipse.
+    fn default() -> PatchShape<R> {
+        PatchShape::ellipse()
+    }
+}
+
 impl<R: Real> PatchShape<R> {
     /// The elliptic patch of [`creep_forces`].
     pub fn ellipse() -> PatchShape<R> {
@@ -272,6 +279,16 @@ impl<R: Real> PatchShape<R> {
             paraboloid: S::of(self.paraboloid.as_f64()),
             offset: S::of(self.offset.as_f64()),
         }
+    }
+
+    /// The same patch seen with the lateral axis reversed (`t -> -t`): samples in reverse
+    /// order, offset negated.
+    pub fn mirrored(&self) -> PatchShape<R> {
+        let mut out = *self;
+        out.length.reverse();
+        out.bound.reverse();
+        out.offset = -self.offset;
+        out
     }
 
     /// Position `t_k` of sample `k` in `[-1, 1]`.
@@ -323,14 +340,18 @@ impl<R: Real> StripLaw<R> for PatchShape<R> {
     #[inline(always)]
     fn strips(&self, t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS]) {
         // Linear interpolation as a sum of hats max(0, 1 - |u - k|), u = (t + 1)(K - 1)/2,
-        // the sample loop outside, the lanes inside.
+        // the sample loop outside, the lanes inside. `u - k` is formed as
+        // `t (K - 1)/2 + ((K - 1)/2 - k)` (the product exact, one rounding) and the
+        // half-length as `r + r L` rather than `r (1 + L)`: lavapipe's shader compiler
+        // regrouped such sums with constants in some builds of the WGSL twin and not in
+        // others, and these forms leave it none, so the twin stays bitwise equal.
         let scale = R::of(0.5 * (SHAPE_SAMPLES - 1) as f64);
-        let u = t.map(|t| (t + R::one()) * scale);
         let (mut length, mut bound) = ([R::zero(); STRIPS], [R::zero(); STRIPS]);
         for k in 0..SHAPE_SAMPLES {
-            let (node, dl, db) = (R::of(k as f64), self.length[k], self.bound[k]);
+            let shift = R::of(0.5 * (SHAPE_SAMPLES - 1) as f64 - k as f64);
+            let (dl, db) = (self.length[k], self.bound[k]);
             for j in 0..STRIPS {
-                let d = u[j] - node;
+                let d = t[j] * scale + shift;
                 let hat = max_of(R::one() - max_of(d, -d), R::zero());
                 length[j] += dl * hat;
                 bound[j] += db * hat;
@@ -339,7 +360,8 @@ impl<R: Real> StripLaw<R> for PatchShape<R> {
         let mut half = [R::zero(); STRIPS];
         let mut peak = [R::zero(); STRIPS];
         for j in 0..STRIPS {
-            half[j] = c2[j].sqrt() * (R::one() + length[j]);
+            let root = c2[j].sqrt();
+            half[j] = root + root * length[j];
             peak[j] = self.paraboloid * c2[j] + half[j] * bound[j];
         }
         (half, peak)

@@ -52,6 +52,10 @@ pub struct PatchSummary {
     pub semi_b: f64,
     /// Largest normal penetration of the patch [m].
     pub penetration: f64,
+    /// The patch in the shaped creep-force kernel's form, over the ellipse above, in the
+    /// contact's axes: `t` along the track's lateral `+y` (to the left) on either wheel,
+    /// where the profile coordinates run outwards (so mirrored on the right wheel).
+    pub shape: PatchShape<f64>,
 }
 
 /// The elastic contact of one wheel under its load.
@@ -84,6 +88,43 @@ impl ElasticWheel {
         (a / total, b / total)
     }
 
+    /// The same contact on the mirror-image wheel (the patch shapes mirrored; every other
+    /// quantity is in the wheel's own outward frame and stays).
+    pub fn mirrored(&self) -> ElasticWheel {
+        let mut out = *self;
+        for p in &mut out.patches {
+            p.shape = p.shape.mirrored();
+        }
+        out
+    }
+
+    /// The patch the model's creep-force kernel sees for the whole wheel: the patches'
+    /// semi-axes (as [`equivalent_ellipse`](Self::equivalent_ellipse)) and shapes blended by
+    /// load share. One patch (the rule on S1002/UIC60 in the hunting band) is described
+    /// exactly; for several (tread and flange root) the blend is continuous as the load
+    /// moves from one to the other, as the blended ellipse was.
+    pub fn kernel_patch(&self) -> KernelPatch {
+        let (semi_a, semi_b) = self.equivalent_ellipse();
+        let mut shape = PatchShape::ellipse();
+        shape.paraboloid = 0.0;
+        let mut offset_length = 0.0;
+        for (p, share) in self.patches().iter().zip(self.load_shares()) {
+            let s = &p.shape;
+            shape.paraboloid += share * s.paraboloid;
+            offset_length += share * s.offset * p.semi_b;
+            for k in 0..SHAPE_SAMPLES {
+                shape.length[k] += share * s.length[k];
+                shape.bound[k] += share * s.bound[k];
+            }
+        }
+        shape.offset = offset_length / semi_b;
+        KernelPatch {
+            semi_a,
+            semi_b,
+            shape,
+        }
+    }
+
     /// Load share of each kept patch.
     pub fn load_shares(&self) -> Vec<f64> {
         let total: f64 = self.patches().iter().map(|p| p.normal_force).sum();
@@ -92,6 +133,16 @@ impl ElasticWheel {
             .map(|p| p.normal_force / total)
             .collect()
     }
+}
+
+/// What the creep-force kernel takes of a wheel's contact: an ellipse and the patch's shape
+/// over it ([`crate::contact::creep_forces_shaped`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KernelPatch {
+    /// Semi-axes of the equivalent ellipse (rolling direction, lateral) [m].
+    pub semi_a: f64,
+    pub semi_b: f64,
+    pub shape: PatchShape<f64>,
 }
 
 /// Gaps above the lowest beyond which no strip is sampled at first [m]: four times the
@@ -218,23 +269,10 @@ fn weighted_contact(contacts: &[WheelContact], weights: &[f64]) -> (WheelContact
     (contact, sin.hypot(cos))
 }
 
-fn summarise(
-    patch: &PatchLoad,
-    sliced: &Sliced,
-    describe: &dyn Fn(&WheelSlice) -> WheelContact,
-) -> PatchSummary {
+fn summarise(patch: &PatchLoad, sliced: &Sliced, pose: &WheelPose<'_>) -> PatchSummary {
     // Only the loaded strips are described: an unloaded one adds nothing to the means.
-    let (contacts, loads): (Vec<WheelContact>, Vec<f64>) = patch
-        .loads
-        .iter()
-        .zip(&sliced.slices[patch.first..])
-        .filter(|(&load, _)| load != 0.0)
-        .map(|(&load, s)| {
-            let contact = s.as_ref().map_or_else(WheelContact::default, describe);
-            (contact, load)
-        })
-        .unzip();
-    let (contact, _) = weighted_contact(&contacts, &loads);
+    let (strips, contacts) = patch_strips(patch, sliced, pose);
+    let (contact, _) = weighted_contact(&contacts, &strips.load);
     let semi_b = 0.5 * patch.width(&sliced.strips);
     let area = patch.area(&sliced.strips);
     PatchSummary {
@@ -247,7 +285,36 @@ fn summarise(
         },
         semi_b,
         penetration: patch.penetration,
+        shape: match (strips.shape(), pose.side) {
+            (None, _) => PatchShape::ellipse(),
+            (Some(s), WheelSide::Left) => s.shape,
+            (Some(s), WheelSide::Right) => s.shape.mirrored(),
+        },
     }
+}
+
+/// One patch's loaded strips (a strip without a profile slice never touches) and their
+/// contact descriptions at the pose.
+fn patch_strips(
+    patch: &PatchLoad,
+    sliced: &Sliced,
+    pose: &WheelPose<'_>,
+) -> (PatchStrips, Vec<WheelContact>) {
+    let mut out = PatchStrips::default();
+    let mut contacts = Vec::new();
+    for (k, (&load, &half)) in patch.loads.iter().zip(&patch.half_length).enumerate() {
+        let i = patch.first + k;
+        if let (true, Some(slice)) = (load > 0.0, &sliced.slices[i]) {
+            let contact = pose.describe(slice);
+            out.s.push(sliced.strips[i].s);
+            out.width.push(sliced.strips[i].width);
+            out.half_length.push(half);
+            out.load.push(load);
+            out.rolling_radius.push(contact.rolling_radius);
+            contacts.push(contact);
+        }
+    }
+    (out, contacts)
 }
 
 /// The strips of the wheel at its rigid pose and the patches carrying the load: solved in
@@ -290,7 +357,7 @@ pub fn elastic_wheel(
         .patches
         .iter()
         .filter(|p| p.normal_force > 0.0)
-        .map(|p| summarise(p, &sliced, &|s| pose.describe(s)))
+        .map(|p| summarise(p, &sliced, pose))
         .collect();
     if summaries.len() > MAX_PATCHES {
         summaries.sort_by(|a, b| b.normal_force.total_cmp(&a.normal_force));
@@ -356,21 +423,7 @@ pub fn elastic_patch_strips(
         .patches
         .iter()
         .filter(|p| p.normal_force > 0.0)
-        .map(|p| {
-            let mut out = PatchStrips::default();
-            for (k, (&load, &half)) in p.loads.iter().zip(&p.half_length).enumerate() {
-                let i = p.first + k;
-                if let (true, Some(slice)) = (load > 0.0, &sliced.slices[i]) {
-                    let contact = pose.describe(slice);
-                    out.s.push(sliced.strips[i].s);
-                    out.width.push(sliced.strips[i].width);
-                    out.half_length.push(half);
-                    out.load.push(load);
-                    out.rolling_radius.push(contact.rolling_radius);
-                }
-            }
-            out
-        })
+        .map(|p| patch_strips(p, &sliced, pose).0)
         .collect())
 }
 
@@ -404,9 +457,10 @@ impl PatchStrips {
     /// strip's parabolic traction bound carry the strip's own load `mu q` (`q` its load
     /// per unit width): peak `3 mu q / (4 l)`, over `2 mu N / (pi a b)` and per unit
     /// `l / a`, `3 pi a^2 b q / (8 N l^2)` (constant over a Kik–Piotrowski patch, whose
-    /// pressure peak is proportional to `l`), with `paraboloid = 0`. Each sample takes the
-    /// linear interpolation of these per-strip values at `t_k` (the outermost strip's value
-    /// beyond the outermost strip centres). The forces then refer to the load centre, the
+    /// pressure peak is proportional to `l`), with `paraboloid = 0`. Each inner sample takes
+    /// the linear interpolation of these per-strip values at `t_k` (the outermost strip's
+    /// value beyond the outermost strip centres), the two end samples the linear
+    /// extrapolation of their neighbours. The forces then refer to the load centre, the
     /// point the patch's contact geometry describes.
     pub fn shape(&self) -> Option<ShapedPatch> {
         let loaded: Vec<usize> = (0..self.s.len())
@@ -456,10 +510,18 @@ impl PatchStrips {
         let mut shape = PatchShape::ellipse();
         shape.paraboloid = 0.0;
         shape.offset = (middle - centre) / b;
-        for k in 0..SHAPE_SAMPLES {
+        for k in 1..SHAPE_SAMPLES - 1 {
             let (length, bound) = at(PatchShape::<f64>::sample_position(k));
             shape.length[k] = length;
             shape.bound[k] = bound;
+        }
+        // The end samples (t = ±1) extrapolated linearly from their two neighbours: the
+        // outermost strip's own ratio depends on where the band's true edge falls inside
+        // it (the band is whole strips), and jumps from one table entry to the next.
+        let last = SHAPE_SAMPLES - 1;
+        for samples in [&mut shape.length, &mut shape.bound] {
+            samples[0] = 2.0 * samples[1] - samples[2];
+            samples[last] = 2.0 * samples[last - 1] - samples[last - 2];
         }
         Some(ShapedPatch {
             shape,

@@ -73,7 +73,8 @@ fn grid_is_symmetric(grid: &TableGrid) -> bool {
 
 impl TableEntry {
     /// The entry of the mirror pose (−y_rel, −yaw) of a mirror-symmetric pair: the wheels
-    /// (rigid, second candidates, elastic) swap and the roll changes sign.
+    /// (rigid, second candidates, elastic) swap, the roll changes sign and the elastic
+    /// patch shapes (in the contact's axes, lateral `+y`) are mirrored.
     pub fn mirrored(&self) -> TableEntry {
         let c = &self.contact;
         let mut contact = *c;
@@ -84,7 +85,9 @@ impl TableEntry {
         TableEntry {
             contact,
             z_shift: self.z_shift,
-            elastic: self.elastic.map(|[left, right]| [right, left]),
+            elastic: self
+                .elastic
+                .map(|[left, right]| [right.mirrored(), left.mirrored()]),
         }
     }
 }

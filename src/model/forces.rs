@@ -4,7 +4,7 @@
 use super::params::Params;
 use super::table::{ModelTable, TableSample, WheelEntry};
 use super::*;
-use crate::contact::{creep_forces_batch, load_from_approach, Creepage, Patch};
+use crate::contact::{creep_forces_shaped_batch, load_from_approach, Creepage, Patch};
 use crate::Real;
 
 /// A model instance: parameters of one case and the contact table.
@@ -115,13 +115,15 @@ impl<R: Real> Model<R> {
         })
     }
 
-    /// Contact forces of both wheelsets: the four wheels' creep forces in one kernel call
-    /// ([`creep_forces_batch`], faster than four calls, bitwise the same forces).
+    /// Contact forces of both wheelsets: the four wheels' creep forces on their patch shapes
+    /// in one kernel call ([`creep_forces_shaped_batch`], faster than four calls, bitwise
+    /// the same forces).
     fn contacts(&self, q: &[R], v: &[R]) -> [WheelsetContact<R>; 2] {
         let ([w0, w1], [w2, w3]) = (self.wheelset_inputs(0, q, v), self.wheelset_inputs(1, q, v));
         let inputs = [w0, w1, w2, w3];
-        let creeps = creep_forces_batch(
+        let creeps = creep_forces_shaped_batch(
             &inputs.map(|input| input.patch),
+            &inputs.map(|input| input.wheel.shape),
             &inputs.map(|input| input.creepage),
         );
         let mut out = [WheelsetContact::default(); 2];

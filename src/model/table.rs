@@ -1,22 +1,29 @@
 //! The contact tables in the form the right-hand side reads: per (yaw, y_rel) entry the
 //! rigid-contact roll and height and, per wheel, rolling radius, contact angle, lateral arm,
 //! yaw lead, the patch coefficients (`a, b ∝ N^{1/3}`, approach `δ ∝ N^{2/3}`) and Kalker's
-//! coefficients — from the elastic contact's loaded patches or from the rigid contact's Hertz
-//! ellipse — precomputed in f64 and stored flat (the layout the GPU buffer mirrors),
+//! coefficients, and the patch's shape for the shaped FASTSIM kernel — from the elastic
+//! contact's loaded patches or from the rigid contact's Hertz ellipse — precomputed in f64 and stored flat (the layout the GPU buffer mirrors),
 //! interpolated bilinearly.
 
-use crate::contact::{creep_coefficients, hertz_shape, Material};
+use crate::contact::simplified::SHAPE_SAMPLES;
+use crate::contact::{creep_coefficients, hertz_shape, Material, PatchShape};
 use crate::error::InputError;
 use crate::geometry::{ContactTables, ElasticWheel, WheelContact};
 use crate::Real;
 
-/// Floats per wheel in an entry.
-pub const WHEEL_FIELDS: usize = 10;
+/// Floats per wheel in an entry: the ten contact and ellipse fields, then the patch shape
+/// ([`SHAPE_FIELDS`]).
+pub const WHEEL_FIELDS: usize = SHAPE_BASE + SHAPE_FIELDS;
+/// Index of the shape within a wheel's fields.
+pub const SHAPE_BASE: usize = 10;
+/// Floats of a [`PatchShape`] in an entry: paraboloid, offset, the length samples, the bound
+/// samples.
+pub const SHAPE_FIELDS: usize = 2 + 2 * SHAPE_SAMPLES;
 /// Floats per entry: roll, height shift, then both wheels.
 pub const ENTRY_FIELDS: usize = 2 + 2 * WHEEL_FIELDS;
 
 /// One wheel's interpolated contact data.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelEntry<R> {
     pub rolling_radius: R,
     pub contact_angle: R,
@@ -33,10 +40,12 @@ pub struct WheelEntry<R> {
     pub c11: R,
     pub c22: R,
     pub c23: R,
+    /// The patch's shape over the ellipse `(a, b)` (the ellipse itself for rigid tables).
+    pub shape: PatchShape<R>,
 }
 
 /// One interpolated table entry.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TableSample<R> {
     /// Rigid-contact wheelset roll [rad].
     pub roll: R,
@@ -65,8 +74,9 @@ impl ModelTable<f64> {
     /// **Elastic tables** ([`ContactTables::build_elastic`]): each wheel's entry is the
     /// load-weighted geometry of its loaded patches under the static wheel load, an
     /// equivalent ellipse (the patches' ellipses blended by load share) whose semi-axes scale
-    /// with `N^{1/3}` and an approach coefficient that gives the static load at the solved
-    /// approach (`N = (δ_n / c)^{3/2}`).
+    /// with `N^{1/3}`, the patch's shape over it ([`ElasticWheel::kernel_patch`]; relative,
+    /// so it stays the static load's) and an approach coefficient that gives the static
+    /// load at the solved approach (`N = (δ_n / c)^{3/2}`).
     ///
     /// **Rigid tables**: one Hertz contact at the contact point; where a wheel's second
     /// candidate is within the Hertz approach of touching under `wheel_load` [N], the entry
@@ -173,21 +183,37 @@ fn elastic_fields(w: &ElasticWheel, poisson: f64) -> Result<[f64; WHEEL_FIELDS],
             "the wheel carries no load at this table entry",
         ));
     }
-    let (a, b) = w.equivalent_ellipse();
+    let patch = w.kernel_patch();
+    let (a, b) = (patch.semi_a, patch.semi_b);
     let coeffs = creep_coefficients(a / b, poisson)?;
     let root = n.cbrt();
-    Ok([
-        c.rolling_radius,
-        c.contact_angle,
-        c.lateral_arm,
-        c.x_lead,
-        w.approach * c.contact_angle.cos() / (root * root),
-        a / root,
-        b / root,
-        coeffs.c11,
-        coeffs.c22,
-        coeffs.c23,
-    ])
+    Ok(with_shape(
+        [
+            c.rolling_radius,
+            c.contact_angle,
+            c.lateral_arm,
+            c.x_lead,
+            w.approach * c.contact_angle.cos() / (root * root),
+            a / root,
+            b / root,
+            coeffs.c11,
+            coeffs.c22,
+            coeffs.c23,
+        ],
+        &patch.shape,
+    ))
+}
+
+/// A wheel's fields: the ten contact and ellipse fields, then `shape`.
+fn with_shape(head: [f64; SHAPE_BASE], shape: &PatchShape<f64>) -> [f64; WHEEL_FIELDS] {
+    let mut out = [0.0; WHEEL_FIELDS];
+    out[..SHAPE_BASE].copy_from_slice(&head);
+    let tail = &mut out[SHAPE_BASE..];
+    tail[0] = shape.paraboloid;
+    tail[1] = shape.offset;
+    tail[2..2 + SHAPE_SAMPLES].copy_from_slice(&shape.length);
+    tail[2 + SHAPE_SAMPLES..].copy_from_slice(&shape.bound);
+    out
 }
 
 /// Hertz and Kalker coefficients of one table contact.
@@ -198,18 +224,21 @@ fn wheel_fields(
 ) -> Result<[f64; WHEEL_FIELDS], InputError> {
     let shape = hertz_shape(w.curv_x, w.curv_y, material)?;
     let c = creep_coefficients(shape.aspect_ratio(), poisson)?;
-    Ok([
-        w.rolling_radius,
-        w.contact_angle,
-        w.lateral_arm,
-        w.x_lead,
-        shape.coeff_delta,
-        shape.coeff_a,
-        shape.coeff_b,
-        c.c11,
-        c.c22,
-        c.c23,
-    ])
+    Ok(with_shape(
+        [
+            w.rolling_radius,
+            w.contact_angle,
+            w.lateral_arm,
+            w.x_lead,
+            shape.coeff_delta,
+            shape.coeff_a,
+            shape.coeff_b,
+            c.c11,
+            c.c22,
+            c.c23,
+        ],
+        &PatchShape::ellipse(),
+    ))
 }
 
 impl<R: Real> ModelTable<R> {
@@ -251,6 +280,15 @@ impl<R: Real> ModelTable<R> {
             c11: field(base + 7),
             c22: field(base + 8),
             c23: field(base + 9),
+            shape: {
+                let at = base + SHAPE_BASE;
+                PatchShape {
+                    paraboloid: field(at),
+                    offset: field(at + 1),
+                    length: std::array::from_fn(|k| field(at + 2 + k)),
+                    bound: std::array::from_fn(|k| field(at + 2 + SHAPE_SAMPLES + k)),
+                }
+            },
         };
         TableSample {
             roll: field(0),

@@ -9,7 +9,7 @@ use super::peaks::{GpuSettleCriterion, GpuTracker};
 use super::run::{compute_pipeline, grid, GpuCase};
 use super::shaders;
 use super::table::GpuTable;
-use crate::contact::{Creep, Creepage, Patch};
+use crate::contact::{Creep, Creepage, Patch, PatchShape};
 use crate::model::{Model, N_STATE};
 use bytemuck::Zeroable;
 
@@ -102,17 +102,22 @@ pub fn rhs(
     Ok(out.chunks(N_STATE).map(|c| c.to_vec()).collect())
 }
 
-/// The WGSL FASTSIM kernel on each `(patch, creepage)`.
+/// The WGSL FASTSIM kernel on each `(patch, shape, creepage)`.
 pub fn creep(
     ctx: &GpuContext,
-    inputs: &[(Patch<f32>, Creepage<f32>)],
+    inputs: &[(Patch<f32>, PatchShape<f32>, Creepage<f32>)],
 ) -> Result<Vec<Creep<f32>>, GpuError> {
     let input: Vec<f32> = inputs
         .iter()
-        .flat_map(|(p, c)| {
-            [
+        .flat_map(|(p, shape, c)| {
+            let head = [
                 p.a, p.b, p.mu_n, p.g, p.c11, p.c22, p.c23, c.xi, c.eta, c.phi, 0.0, 0.0,
-            ]
+            ];
+            let shape_fields = [shape.paraboloid, shape.offset];
+            head.into_iter()
+                .chain(shape_fields)
+                .chain(shape.length)
+                .chain(shape.bound)
         })
         .collect();
     let out = run_probe(

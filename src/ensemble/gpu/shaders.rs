@@ -1,6 +1,6 @@
 //! The WGSL sources, embedded in the binary (`include_str!`), and the modules built from
 //! them. WGSL has no `#include`: a module is the concatenation of its stage files in
-//! dependency order ([`STAGES`]: table lookup, Hertz, FASTSIM, model right-hand side, RK4,
+//! dependency order ([`STAGES`]: FASTSIM, table lookup, Hertz, model right-hand side, RK4,
 //! peak record, batch driver), each stage using only what the stages before it declare.
 //! [`batch_module`] is the module the backend runs; [`probe_module`] appends the test entry
 //! points of `probe.wgsl`. Bindings (group 0) are numbered across the whole module: 0-1 the
@@ -17,16 +17,16 @@ pub struct Stage {
 /// The stages of the batch module, in concatenation order.
 pub const STAGES: [Stage; 7] = [
     Stage {
+        name: "fastsim.wgsl",
+        source: include_str!("../../../shaders/fastsim.wgsl"),
+    },
+    Stage {
         name: "table.wgsl",
         source: include_str!("../../../shaders/table.wgsl"),
     },
     Stage {
         name: "hertz.wgsl",
         source: include_str!("../../../shaders/hertz.wgsl"),
-    },
-    Stage {
-        name: "fastsim.wgsl",
-        source: include_str!("../../../shaders/fastsim.wgsl"),
     },
     Stage {
         name: "model.wgsl",
@@ -101,5 +101,22 @@ mod tests {
         }
         validate(PROBE.name, &probe_module());
         assert!(batch_module().contains("fn run_cases"));
+    }
+
+    /// The table layout and the shape size the shaders hard-code are the Rust ones.
+    #[test]
+    fn shader_constants_match_the_rust_layout() {
+        use crate::contact::simplified::SHAPE_SAMPLES;
+        use crate::model::table::{ENTRY_FIELDS, SHAPE_BASE, WHEEL_FIELDS};
+        let module = batch_module();
+        for (name, value) in [
+            ("ENTRY_FIELDS", ENTRY_FIELDS),
+            ("WHEEL_FIELDS", WHEEL_FIELDS),
+            ("SHAPE_BASE", SHAPE_BASE),
+            ("FS_SHAPE_SAMPLES", SHAPE_SAMPLES),
+        ] {
+            let line = format!("const {name}: u32 = {value}u;");
+            assert!(module.contains(&line), "the shaders lack `{line}`");
+        }
     }
 }

@@ -4,7 +4,8 @@
 
 use super::context::{gpu_required, AdapterSelector, GpuContext};
 use super::probe;
-use crate::contact::{creep_forces, Creepage, Patch};
+use crate::contact::simplified::SHAPE_SAMPLES;
+use crate::contact::{creep_forces, creep_forces_shaped, Creepage, Patch, PatchShape};
 use crate::model::{Model, N_DOF, N_STATE};
 use crate::simulate::Simulation;
 use crate::track::TrackCase;
@@ -191,10 +192,21 @@ fn wgsl_record_matches_rust_record_on_every_early_stop_path() {
 /// IEEE arithmetic, no fused multiply-adds), within 1e-5 mu N (fx, fy) and 1e-5 mu N sqrt(ab)
 /// (mz) on hardware, where the driver may fuse multiply-adds and WGSL's division is only
 /// 2.5 ULP accurate. Inputs: three patches, four loads (none, tiny, typical, heavy), a
-/// creepage and spin grid, degenerate patches and huge creepages.
+/// creepage and spin grid, degenerate patches and huge creepages; each on the ellipse
+/// (against the elliptic `creep_forces`) and on a lopsided shape (against
+/// `creep_forces_shaped`).
 #[test]
 fn wgsl_fastsim_matches_rust_kernel_on_creepage_grid() {
     let Some(ctx) = gpu() else { return };
+    let mut lopsided = PatchShape::<f32>::ellipse();
+    lopsided.paraboloid = 0.2;
+    lopsided.offset = -0.15;
+    for k in 0..SHAPE_SAMPLES {
+        let t = PatchShape::<f64>::sample_position(k) as f32;
+        lopsided.length[k] = 0.3 * t - 0.1 * t * t;
+        lopsided.bound[k] = 0.9 + 0.2 * t;
+    }
+    let shapes = [PatchShape::ellipse(), lopsided];
     let mut inputs = Vec::new();
     let creeps = [-3e-2f32, -4e-3, -1e-3, -2e-4, 0.0, 1e-4, 6e-4, 2e-3, 1e-2];
     let spins = [-4.0f32, -0.5, 0.0, 0.3, 2.0];
@@ -216,7 +228,10 @@ fn wgsl_fastsim_matches_rust_kernel_on_creepage_grid() {
             for &xi in &creeps {
                 for &eta in &creeps {
                     for &phi in &spins {
-                        inputs.push((patch(a, b, mu_n, coefficients), Creepage { xi, eta, phi }));
+                        for shape in shapes {
+                            let creepage = Creepage { xi, eta, phi };
+                            inputs.push((patch(a, b, mu_n, coefficients), shape, creepage));
+                        }
                     }
                 }
             }
@@ -229,15 +244,21 @@ fn wgsl_fastsim_matches_rust_kernel_on_creepage_grid() {
     ] {
         for &xi in &huge {
             for &eta in &huge {
-                inputs.push((p, Creepage { xi, eta, phi: 3.0 }));
+                for shape in shapes {
+                    inputs.push((p, shape, Creepage { xi, eta, phi: 3.0 }));
+                }
             }
         }
     }
     let gpu = probe::creep(ctx, &inputs).unwrap();
     let software = ctx.adapter.info.device_type == wgpu::DeviceType::Cpu;
     let mut worst = 0.0f64;
-    for ((patch, c), g) in inputs.iter().zip(&gpu) {
-        let cpu = creep_forces(patch, *c);
+    for ((patch, shape, c), g) in inputs.iter().zip(&gpu) {
+        let cpu = if *shape == PatchShape::ellipse() {
+            creep_forces(patch, *c)
+        } else {
+            creep_forces_shaped(patch, shape, *c)
+        };
         assert!(
             g.fx.is_finite() && g.fy.is_finite() && g.mz.is_finite(),
             "{patch:?} {c:?}: gpu {g:?}"
@@ -246,7 +267,8 @@ fn wgsl_fastsim_matches_rust_kernel_on_creepage_grid() {
             assert_eq!(
                 [cpu.fx, cpu.fy, cpu.mz].map(f32::to_bits),
                 [g.fx, g.fy, g.mz].map(f32::to_bits),
-                "{patch:?} {c:?}: cpu {cpu:?} gpu {g:?}"
+                "{patch:?} {c:?} paraboloid {}: cpu {cpu:?} gpu {g:?}",
+                shape.paraboloid
             );
         }
         let mu_n = (patch.mu_n as f64).max(1e-30);
