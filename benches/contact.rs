@@ -118,7 +118,7 @@ fn bench_shaped_batch<R: Real>(c: &mut Criterion, name: &str) {
             let creepages = [four[0], four[1], four[2], four[3]];
             let forces = creep_forces_shaped_batch(
                 black_box(&[*patch; 4]),
-                black_box(&[shape; 4]),
+                black_box([&shape; 4]),
                 black_box(&creepages),
             );
             for f in forces {

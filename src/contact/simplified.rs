@@ -376,6 +376,21 @@ impl<R: Real> StripLaw<R> for PatchShape<R> {
     }
 }
 
+impl<R: Real> StripLaw<R> for &PatchShape<R> {
+    #[inline(always)]
+    fn strips(&self, t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS]) {
+        (*self).strips(t, c2)
+    }
+    #[inline(always)]
+    fn slope_at_middle(&self, kx: R, ks_y: R) -> R {
+        (*self).slope_at_middle(kx, ks_y)
+    }
+    #[inline(always)]
+    fn position(&self, t: R) -> R {
+        (*self).position(t)
+    }
+}
+
 /// `max(x, y)` as a select (WGSL `select`/`max`); the second argument when either is NaN.
 #[inline(always)]
 fn max_of<R: Real>(x: R, y: R) -> R {
@@ -656,17 +671,18 @@ pub fn creep_forces_shaped<R: Real>(
     shape: &PatchShape<R>,
     creepage: Creepage<R>,
 ) -> Creep<R> {
-    let [creep] = creep_forces_shaped_batch(&[*patch], &[*shape], &[creepage]);
+    let [creep] = creep_forces_shaped_batch(&[*patch], [shape], &[creepage]);
     creep
 }
 
-/// [`creep_forces_shaped`] of `N` contacts in one call (bitwise the same results).
+/// [`creep_forces_shaped`] of `N` contacts in one call (bitwise the same results); the
+/// shapes by reference (each is 36 numbers: no copies on the model's hot path).
 pub fn creep_forces_shaped_batch<R: Real, const N: usize>(
     patches: &[Patch<R>; N],
-    shapes: &[PatchShape<R>; N],
+    shapes: [&PatchShape<R>; N],
     creepages: &[Creepage<R>; N],
 ) -> [Creep<R>; N] {
-    dispatch(patches, shapes, creepages)
+    dispatch(patches, &shapes, creepages)
 }
 
 /// [`creep_forces_shaped`] compiled for the crate's baseline target.
@@ -675,7 +691,7 @@ pub fn creep_forces_shaped_portable<R: Real>(
     shape: &PatchShape<R>,
     creepage: Creepage<R>,
 ) -> Creep<R> {
-    let [creep] = kernel(&[*patch], &[*shape], &[creepage]);
+    let [creep] = kernel(&[*patch], &[shape], &[creepage]);
     creep
 }
 
@@ -987,7 +1003,7 @@ mod tests {
                 for s in [
                     creep_forces_shaped(&p64, &e64, c),
                     creep_forces_shaped_portable(&p64, &e64, c),
-                    creep_forces_shaped_batch(&[p64; 2], &[e64; 2], &[c; 2])[1],
+                    creep_forces_shaped_batch(&[p64; 2], [&e64; 2], &[c; 2])[1],
                 ] {
                     assert_eq!(s, r64, "a/b {ratio} {c:?}");
                     let d = (s.fx - r64.fx).abs().max((s.fy - r64.fy).abs());
@@ -996,7 +1012,7 @@ mod tests {
                 for s in [
                     creep_forces_shaped(&p32, &e32, cast(c)),
                     creep_forces_shaped_portable(&p32, &e32, cast(c)),
-                    creep_forces_shaped_batch(&[p32; 2], &[e32; 2], &[cast(c); 2])[0],
+                    creep_forces_shaped_batch(&[p32; 2], [&e32; 2], &[cast(c); 2])[0],
                 ] {
                     assert_eq!(s, r32, "a/b {ratio} {c:?}");
                 }
@@ -1039,8 +1055,8 @@ mod tests {
         let mut changed = 0;
         for chunk in grid.chunks_exact(4) {
             let c64 = [chunk[0], chunk[1], chunk[2], chunk[3]];
-            let batch = creep_forces_shaped_batch(&patches, &[shape; 4], &c64);
-            let batch32 = creep_forces_shaped_batch(&p32, &[s32; 4], &c64.map(cast));
+            let batch = creep_forces_shaped_batch(&patches, [&shape; 4], &c64);
+            let batch32 = creep_forces_shaped_batch(&p32, [&s32; 4], &c64.map(cast));
             for c in 0..4 {
                 assert_eq!(
                     batch[c],

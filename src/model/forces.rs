@@ -2,7 +2,7 @@
 //! accelerations of all 21 DOFs. See the module doc of [`crate::model`] for the DOF list.
 
 use super::params::Params;
-use super::table::{ModelTable, TableSample, WheelEntry};
+use super::table::{ModelTable, TableSample};
 use super::*;
 use crate::contact::{creep_forces_shaped_batch, load_from_approach, Creepage, Patch};
 use crate::Real;
@@ -43,7 +43,8 @@ struct WheelsetContact<R> {
     wheels: [WheelReport<R>; 2],
 }
 
-/// One wheel's contact as the creep-force kernel and the force assembly see it.
+/// One wheel's contact as the creep-force kernel and the force assembly see it (its table
+/// entry, shape included, stays in the wheelset's [`TableSample`]).
 #[derive(Debug, Clone, Copy)]
 struct WheelInput<R> {
     patch: Patch<R>,
@@ -51,8 +52,6 @@ struct WheelInput<R> {
     normal: R,
     /// Sine and cosine of the contact angle.
     sin_cos: (R, R),
-    /// The wheel's contact-table entry (contact angle, arm, rolling radius, lead).
-    wheel: WheelEntry<R>,
 }
 
 /// Side sign: +1 left, −1 right.
@@ -69,61 +68,72 @@ impl<R: Real> Model<R> {
         Model { params, table }
     }
 
-    /// What the creep-force kernel needs of the two wheels of wheelset `i`, and what the
-    /// assembly of their forces needs besides.
-    fn wheelset_inputs(&self, i: usize, q: &[R], v: &[R]) -> [WheelInput<R>; 2] {
+    /// The contact-table entry of wheelset `i` at its lateral shift relative to the track
+    /// and its yaw.
+    fn wheelset_sample(&self, i: usize, q: &[R]) -> TableSample<R> {
+        let w = wheelset(i);
+        self.table
+            .sample(q[w + WS_Y] - q[track_lateral(i)], q[w + WS_YAW])
+    }
+
+    /// What the creep-force kernel needs of wheel `j` of wheelset `i` (table sample
+    /// `sample`), and what the assembly of its forces needs besides.
+    fn wheel_input(
+        &self,
+        i: usize,
+        j: usize,
+        sample: &TableSample<R>,
+        q: &[R],
+        v: &[R],
+    ) -> WheelInput<R> {
         let p = &self.params;
         let w = wheelset(i);
-        let (x_dot, y, y_dot) = (v[w + WS_X], q[w + WS_Y], v[w + WS_Y]);
+        let x_dot = v[w + WS_X];
         let (z, roll, roll_dot) = (q[w + WS_Z], q[w + WS_ROLL], v[w + WS_ROLL]);
         let (yaw, yaw_dot) = (q[w + WS_YAW], v[w + WS_YAW]);
-        let track = track_lateral(i);
-        let y_rel = y - q[track];
-        let y_rel_dot = y_dot - v[track];
-        let sample: TableSample<R> = self.table.sample(y_rel, yaw);
-        std::array::from_fn(|j| {
-            let e = sample.wheels[j];
-            let sigma: R = side(j);
-            let (s, c) = e.contact_angle.sin_cos();
-            // Vertical interpenetration relative to the rigid-contact pose, then along the normal.
-            let rail_z = q[rail_vertical(i, j)];
-            let gap_closure =
-                sample.z_shift + sigma * e.arm * sample.roll + rail_z - (z + sigma * e.arm * roll);
-            let normal = load_from_approach(e.approach, gap_closure * c);
-            // Kalker creepages (wheel minus rail material velocity over V, contact axes).
-            let xi = (x_dot - sigma * e.arm * yaw_dot) / p.speed + (p.r0 - e.rolling_radius) / p.r0
-                - sigma * e.arm * p.curvature;
-            let eta = ((y_rel_dot + e.rolling_radius * roll_dot) / p.speed - yaw) / c;
-            let phi = -sigma * s / p.r0 + (yaw_dot / p.speed + p.curvature) * c;
-            let load_root = normal.cbrt();
-            let patch = Patch {
-                a: e.coeff_a * load_root,
-                b: e.coeff_b * load_root,
-                mu_n: p.friction * normal,
-                g: p.shear_modulus,
-                c11: e.c11,
-                c22: e.c22,
-                c23: e.c23,
-            };
-            WheelInput {
-                patch,
-                creepage: Creepage { xi, eta, phi },
-                normal,
-                sin_cos: (s, c),
-                wheel: e,
-            }
-        })
+        let y_rel_dot = v[w + WS_Y] - v[track_lateral(i)];
+        let e = &sample.wheels[j];
+        let sigma: R = side(j);
+        let (s, c) = e.contact_angle.sin_cos();
+        // Vertical interpenetration relative to the rigid-contact pose, then along the normal.
+        let rail_z = q[rail_vertical(i, j)];
+        let gap_closure =
+            sample.z_shift + sigma * e.arm * sample.roll + rail_z - (z + sigma * e.arm * roll);
+        let normal = load_from_approach(e.approach, gap_closure * c);
+        // Kalker creepages (wheel minus rail material velocity over V, contact axes).
+        let xi = (x_dot - sigma * e.arm * yaw_dot) / p.speed + (p.r0 - e.rolling_radius) / p.r0
+            - sigma * e.arm * p.curvature;
+        let eta = ((y_rel_dot + e.rolling_radius * roll_dot) / p.speed - yaw) / c;
+        let phi = -sigma * s / p.r0 + (yaw_dot / p.speed + p.curvature) * c;
+        let load_root = normal.cbrt();
+        let patch = Patch {
+            a: e.coeff_a * load_root,
+            b: e.coeff_b * load_root,
+            mu_n: p.friction * normal,
+            g: p.shear_modulus,
+            c11: e.c11,
+            c22: e.c22,
+            c23: e.c23,
+        };
+        WheelInput {
+            patch,
+            creepage: Creepage { xi, eta, phi },
+            normal,
+            sin_cos: (s, c),
+        }
     }
 
     /// Contact forces of both wheelsets: the four wheels' creep forces on their patch shapes
     /// in one kernel call ([`creep_forces_shaped_batch`], faster than four calls, bitwise
     /// the same forces).
     fn contacts(&self, q: &[R], v: &[R]) -> [WheelsetContact<R>; 2] {
-        let ([w0, w1], [w2, w3]) = (self.wheelset_inputs(0, q, v), self.wheelset_inputs(1, q, v));
-        let inputs = [w0, w1, w2, w3];
+        let samples = [self.wheelset_sample(0, q), self.wheelset_sample(1, q)];
+        let entry = |n: usize| &samples[n / 2].wheels[n % 2];
+        let inputs: [WheelInput<R>; 4] =
+            std::array::from_fn(|n| self.wheel_input(n / 2, n % 2, &samples[n / 2], q, v));
         let creeps = creep_forces_shaped_batch(
             &inputs.map(|input| input.patch),
-            &inputs.map(|input| input.wheel.shape),
+            std::array::from_fn(|n| &entry(n).shape),
             &inputs.map(|input| input.creepage),
         );
         let mut out = [WheelsetContact::default(); 2];
@@ -131,7 +141,7 @@ impl<R: Real> Model<R> {
             let (i, j) = (n / 2, n % 2);
             let sigma: R = side(j);
             let (s, c) = input.sin_cos;
-            let (normal, e) = (input.normal, &input.wheel);
+            let (normal, e) = (input.normal, entry(n));
             // Contact frame: normal n = (0, −σ s, c), lateral t = (0, c, σ s).
             let fx = creep.fx;
             let fy = creep.fy * c - sigma * normal * s;

@@ -266,34 +266,50 @@ impl<R: Real> ModelTable<R> {
             fk * (one - fy),
             fk * fy,
         );
+        // Every field of the entry in one loop over the four corners' contiguous slices
+        // (vectorised; the same products and sums, in the same order, as the WGSL twin's).
         let d = &self.data;
-        let field =
-            |f: usize| d[e00 + f] * w00 + d[e01 + f] * w01 + d[e10 + f] * w10 + d[e11 + f] * w11;
-        let wheel = |base: usize| WheelEntry {
-            rolling_radius: field(base),
-            contact_angle: field(base + 1),
-            arm: field(base + 2),
-            lead: field(base + 3),
-            approach: field(base + 4),
-            coeff_a: field(base + 5),
-            coeff_b: field(base + 6),
-            c11: field(base + 7),
-            c22: field(base + 8),
-            c23: field(base + 9),
-            shape: {
-                let at = base + SHAPE_BASE;
-                PatchShape {
-                    paraboloid: field(at),
-                    offset: field(at + 1),
-                    length: std::array::from_fn(|k| field(at + 2 + k)),
-                    bound: std::array::from_fn(|k| field(at + 2 + SHAPE_SAMPLES + k)),
-                }
-            },
-        };
+        let corner = |e: usize| &d[e..e + ENTRY_FIELDS];
+        let (c00, c01, c10, c11) = (corner(e00), corner(e01), corner(e10), corner(e11));
+        let mut f = [R::zero(); ENTRY_FIELDS];
+        for n in 0..ENTRY_FIELDS {
+            f[n] = c00[n] * w00 + c01[n] * w01 + c10[n] * w10 + c11[n] * w11;
+        }
         TableSample {
-            roll: field(0),
-            z_shift: field(1),
-            wheels: [wheel(2), wheel(2 + WHEEL_FIELDS)],
+            roll: f[0],
+            z_shift: f[1],
+            wheels: [
+                WheelEntry::from_fields(&f[2..2 + WHEEL_FIELDS]),
+                WheelEntry::from_fields(&f[2 + WHEEL_FIELDS..]),
+            ],
+        }
+    }
+}
+
+impl<R: Real> WheelEntry<R> {
+    /// A wheel's entry from its [`WHEEL_FIELDS`] floats.
+    fn from_fields(w: &[R]) -> WheelEntry<R> {
+        let shape = &w[SHAPE_BASE..];
+        let samples = |from: usize| -> [R; SHAPE_SAMPLES] {
+            shape[from..from + SHAPE_SAMPLES].try_into().unwrap()
+        };
+        WheelEntry {
+            rolling_radius: w[0],
+            contact_angle: w[1],
+            arm: w[2],
+            lead: w[3],
+            approach: w[4],
+            coeff_a: w[5],
+            coeff_b: w[6],
+            c11: w[7],
+            c22: w[8],
+            c23: w[9],
+            shape: PatchShape {
+                paraboloid: shape[0],
+                offset: shape[1],
+                length: samples(2),
+                bound: samples(2 + SHAPE_SAMPLES),
+            },
         }
     }
 }
