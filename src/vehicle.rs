@@ -149,6 +149,9 @@ pub struct ContactMaterial {
     /// Normal-contact model of the contact tables: `elastic` (default) or `rigid`.
     #[serde(default)]
     pub contact_model: crate::contact::ContactModel,
+    /// What the creep forces see of an elastic patch: `shaped` (default) or `ellipse`.
+    #[serde(default)]
+    pub creep_patch: crate::contact::CreepPatch,
 }
 
 /// Constants of the surroundings.

@@ -307,3 +307,32 @@ fn simulate_contact_option_chooses_the_tables() {
         "elastic p-t-p {elastic}, rigid {rigid}"
     );
 }
+
+#[test]
+fn creep_patch_option_chooses_the_creep_description() {
+    // The linear critical speed on straight track: the shaped kernel on the elastic patches
+    // (the default) and the equivalent ellipse alone (README, validation table).
+    let dir = tempfile::tempdir().unwrap();
+    let v_c = |patch: &str| -> f64 {
+        let csv = dir.path().join(format!("linear-{patch}.csv"));
+        let out = ok(&[
+            "linear",
+            "--v",
+            "44:54:1",
+            "--creep-patch",
+            patch,
+            "-o",
+            csv.to_str().unwrap(),
+        ]);
+        let text = String::from_utf8_lossy(&out.stdout).to_string()
+            + &String::from_utf8_lossy(&out.stderr);
+        let after = text.split("v_c = ").nth(1).expect("a v_c line");
+        after.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let (shaped, ellipse) = (v_c("shaped"), v_c("ellipse"));
+    assert!((shaped - 50.77).abs() < 0.05, "shaped v_c {shaped}");
+    assert!((ellipse - 46.98).abs() < 0.05, "ellipse v_c {ellipse}");
+    let bad = railstab(&["linear", "--creep-patch", "round"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("round"));
+}

@@ -1,7 +1,7 @@
 //! Command-line options shared by every command that simulates: the vehicle file, the
 //! wheel/rail pair, and the track (radius, turn, cant rule).
 
-use crate::contact::ContactModel;
+use crate::contact::{ContactModel, CreepPatch};
 use crate::error::InputError;
 use crate::simulate::Simulation;
 use crate::track::{parse_radius, CantRule, Track, Turn, DEFAULT_MAX_CANT_M};
@@ -27,6 +27,11 @@ pub struct SetupArgs {
     /// elastic).
     #[arg(long, value_enum)]
     pub contact: Option<ContactModel>,
+    /// What the creep forces see of an elastic patch: `shaped` (its own strips) or
+    /// `ellipse` (its equivalent ellipse); default: the vehicle file's `creep_patch`
+    /// (HSFV1: shaped).
+    #[arg(long, value_enum)]
+    pub creep_patch: Option<CreepPatch>,
 }
 
 impl SetupArgs {
@@ -38,6 +43,9 @@ impl SetupArgs {
         };
         if let Some(model) = self.contact {
             vehicle.contact.contact_model = model;
+        }
+        if let Some(patch) = self.creep_patch {
+            vehicle.contact.creep_patch = patch;
         }
         Simulation::from_profiles(vehicle, &self.wheel, &self.rail)
     }

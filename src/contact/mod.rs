@@ -54,6 +54,28 @@ pub enum ContactModel {
     Rigid,
 }
 
+/// How the creep-force kernel sees an elastic contact's patch.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum CreepPatch {
+    /// The patch's own strips: half-lengths and bounds along the band
+    /// ([`simplified::PatchShape`], [`creep_forces_shaped`]); the default.
+    #[default]
+    Shaped,
+    /// The equivalent ellipse only (the earlier model; rigid tables always use Hertz's).
+    Ellipse,
+}
+
 impl std::fmt::Display for ContactModel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {

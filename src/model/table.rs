@@ -6,7 +6,7 @@
 //! interpolated bilinearly.
 
 use crate::contact::simplified::SHAPE_SAMPLES;
-use crate::contact::{creep_coefficients, hertz_shape, Material, PatchShape};
+use crate::contact::{creep_coefficients, hertz_shape, CreepPatch, Material, PatchShape};
 use crate::error::InputError;
 use crate::geometry::{ContactTables, ElasticWheel, WheelContact};
 use crate::Real;
@@ -76,7 +76,8 @@ impl ModelTable<f64> {
     /// equivalent ellipse (the patches' ellipses blended by load share) whose semi-axes scale
     /// with `N^{1/3}`, the patch's shape over it ([`ElasticWheel::kernel_patch`]; relative,
     /// so it stays the static load's) and an approach coefficient that gives the static
-    /// load at the solved approach (`N = (δ_n / c)^{3/2}`).
+    /// load at the solved approach (`N = (δ_n / c)^{3/2}`). With `creep_patch` =
+    /// [`CreepPatch::Ellipse`] the shape is the ellipse's (the equivalent ellipse alone).
     ///
     /// **Rigid tables**: one Hertz contact at the contact point; where a wheel's second
     /// candidate is within the Hertz approach of touching under `wheel_load` [N], the entry
@@ -87,6 +88,7 @@ impl ModelTable<f64> {
         shear_modulus: f64,
         poisson: f64,
         wheel_load: f64,
+        creep_patch: CreepPatch,
     ) -> Result<ModelTable<f64>, InputError> {
         let yaws = &tables.grid.yaws;
         let yaw_step = if yaws.len() > 1 {
@@ -111,7 +113,7 @@ impl ModelTable<f64> {
             data.push(entry.z_shift);
             if let Some(elastic) = &entry.elastic {
                 for wheel in elastic {
-                    data.extend_from_slice(&elastic_fields(wheel, poisson)?);
+                    data.extend_from_slice(&elastic_fields(wheel, poisson, creep_patch)?);
                 }
                 continue;
             }
@@ -173,7 +175,11 @@ fn second_share(
 }
 
 /// The model fields of one wheel's elastic contact (see [`ModelTable::build`]).
-fn elastic_fields(w: &ElasticWheel, poisson: f64) -> Result<[f64; WHEEL_FIELDS], InputError> {
+fn elastic_fields(
+    w: &ElasticWheel,
+    poisson: f64,
+    creep_patch: CreepPatch,
+) -> Result<[f64; WHEEL_FIELDS], InputError> {
     let c = &w.contact;
     let n = w.normal_force;
     if !(n > 0.0 && w.approach > 0.0) {
@@ -185,6 +191,10 @@ fn elastic_fields(w: &ElasticWheel, poisson: f64) -> Result<[f64; WHEEL_FIELDS],
     }
     let patch = w.kernel_patch();
     let (a, b) = (patch.semi_a, patch.semi_b);
+    let shape = match creep_patch {
+        CreepPatch::Shaped => patch.shape,
+        CreepPatch::Ellipse => PatchShape::ellipse(),
+    };
     let coeffs = creep_coefficients(a / b, poisson)?;
     let root = n.cbrt();
     Ok(with_shape(
@@ -200,7 +210,7 @@ fn elastic_fields(w: &ElasticWheel, poisson: f64) -> Result<[f64; WHEEL_FIELDS],
             coeffs.c22,
             coeffs.c23,
         ],
-        &patch.shape,
+        &shape,
     ))
 }
 

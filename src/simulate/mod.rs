@@ -126,7 +126,13 @@ impl Simulation {
             }
         }
         .map_err(|e| InputError::parameter("contact tables", &pair.wheel_name, e.to_string()))?;
-        let table = ModelTable::build(&tables, c.shear_modulus_pa, c.poisson_ratio, wheel_load)?;
+        let table = ModelTable::build(
+            &tables,
+            c.shear_modulus_pa,
+            c.poisson_ratio,
+            wheel_load,
+            c.creep_patch,
+        )?;
         Ok(Simulation {
             table_f32: table.convert(),
             table,
