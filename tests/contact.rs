@@ -763,3 +763,69 @@ fn shaped_kernel_gives_the_strip_wise_creep_stiffness_about_the_centred_state() 
     // 5% more than the 210 strips do), ellipse 5.60%.
     assert!(worst_shaped < 0.06 && worst_no_spin < 0.01);
 }
+
+/// The shaped kernel's bound law (each strip's parabolic bound carrying that strip's own
+/// load) against Kalker's paraboloid, on the Eurosprinter's Hertz ellipse, both against
+/// CONTACT's exact theory (the tractcurv example's longitudinal creep curve): the law at
+/// full resolution (strip-wise FASTSIM, 400 strips × 400 points), the shaped kernel on the
+/// shape those strips give (what the model runs), and the reference FASTSIM on the ellipse
+/// (Kalker's paraboloid, the Hertz path's law). Measured: 0.038, 0.042 and 0.049 μN.
+#[test]
+fn strip_load_bound_on_a_hertz_ellipse_against_contacts_exact_theory() {
+    use railstab::contact::TractionBound;
+    use railstab::contact::{creep_forces_shaped, fastsim_strips_with_bound, PatchStrip};
+    use railstab::geometry::elastic::PatchStrips;
+    let contact = eurosprinter();
+    let coefficients = contact.coefficients().unwrap();
+    let n = 400;
+    let width = 2.0 * contact.b / n as f64;
+    let (mut strips, mut own) = (Vec::new(), PatchStrips::default());
+    for k in 0..n {
+        let t = -1.0 + (k as f64 + 0.5) * 2.0 / n as f64;
+        let half_length = contact.a * (1.0 - t * t).sqrt();
+        // Hertz's load per unit width, 3 N (1 - t^2) / (4 b).
+        let load = 0.75 * contact.normal_force / contact.b * (1.0 - t * t) * width;
+        strips.push(PatchStrip {
+            y: contact.b * t,
+            width,
+            half_length,
+            load,
+            xi_offset: 0.0,
+        });
+        own.s.push(contact.b * t);
+        own.width.push(width);
+        own.half_length.push(half_length);
+        own.load.push(load);
+        own.rolling_radius.push(0.46);
+    }
+    let shaped = own.shape().unwrap();
+    let shaped_patch = Contact {
+        a: shaped.semi_a,
+        b: shaped.semi_b,
+        ..contact
+    }
+    .patch::<f64>(coefficients);
+    let mu_n = contact.mu * contact.normal_force;
+    let (mut law, mut kernel, mut kalker) = (0.0f64, 0.0f64, 0.0f64);
+    for (xi, exact, _) in contact_creep_curve() {
+        let c = creepage(xi, 0.0, 0.0);
+        let strip_wise = fastsim_strips_with_bound(
+            &strips,
+            &contact,
+            coefficients,
+            c,
+            400,
+            TractionBound::Parabolic,
+        );
+        law = law.max((strip_wise.fx / mu_n - exact).abs());
+        let k = creep_forces_shaped(&shaped_patch, &shaped.shape, c);
+        kernel = kernel.max((k.fx / mu_n - exact).abs());
+        kalker = kalker.max((reference(&contact, c).fx / mu_n - exact).abs());
+    }
+    println!(
+        "largest |fx/(mu N) - exact|: strip-load law {law:.4}, shaped kernel {kernel:.4}, \
+         Kalker's paraboloid {kalker:.4}"
+    );
+    assert!(law < 0.042 && kernel < 0.045 && kalker < 0.052);
+    assert!(law < kalker && kernel < kalker);
+}

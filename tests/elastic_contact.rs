@@ -4,7 +4,9 @@
 //! symmetry and convergence in the strip width.
 
 use railstab::contact::elastic::{carry_load, hertzian_strips, Strip};
-use railstab::contact::{creep_coefficients, creep_forces, hertz_shape, Creepage, Material, Patch};
+use railstab::contact::{
+    creep_coefficients, creep_forces, creep_forces_shaped, hertz_shape, Creepage, Material, Patch,
+};
 use railstab::geometry::{ContactPair, ContactTables, ElasticSettings, TableGrid, TrackLayout};
 use railstab::profile::resolve;
 use railstab::profile::ProfileKind;
@@ -167,14 +169,19 @@ struct HertzBounds {
     b: f64,
     area: f64,
     creep: f64,
+    creep_shaped: f64,
 }
 
 /// The method's region follows the gap's contour (semi-axis ratio sqrt(B/A)) where Hertz's
 /// ellipse is more slender, and ε = 0.55 is 10 % above the 0.5 that is exact for a circle:
 /// the near-circular UIC60 crown contact (R 300 mm) comes within 1.4 % (a), 5.2 % (b),
-/// 6.7 % (area), 2.1 % μN (creep), slender ellipses within 3 % in approach but up to 20 % in
-/// `b` (measured; README validation table). The bounds sit just above those values, so a
-/// change of the method shows.
+/// 6.7 % (area), 2.1 % μN (creep, the equivalent ellipse through the elliptic kernel),
+/// slender ellipses within 3 % in approach but up to 20 % in `b`; the shaped kernel on the
+/// patch's own strips (the model's) lies 5.5–5.7 % μN from the Hertz path, because its
+/// bound carries each strip's own load where Kalker's paraboloid does not (see
+/// `tests/contact.rs`, `strip_load_bound_on_a_hertz_ellipse_against_contacts_exact_theory`).
+/// Measured; README validation table. The bounds sit just above those values, so a change
+/// of the method shows.
 const HERTZ_CASES: [HertzBounds; 3] = [
     HertzBounds {
         r_rail: 0.3,
@@ -183,6 +190,7 @@ const HERTZ_CASES: [HertzBounds; 3] = [
         b: 0.06,
         area: 0.075,
         creep: 0.025,
+        creep_shaped: 0.06,
     },
     HertzBounds {
         r_rail: 0.15,
@@ -191,6 +199,7 @@ const HERTZ_CASES: [HertzBounds; 3] = [
         b: 0.13,
         area: 0.09,
         creep: 0.035,
+        creep_shaped: 0.06,
     },
     HertzBounds {
         r_rail: 0.08,
@@ -199,6 +208,7 @@ const HERTZ_CASES: [HertzBounds; 3] = [
         b: 0.21,
         area: 0.12,
         creep: 0.055,
+        creep_shaped: 0.06,
     },
 ];
 
@@ -251,6 +261,21 @@ fn conical_wheel_on_a_cylindrical_rail_head_comes_close_to_hertz() {
         };
         let ours = patch(area / (std::f64::consts::PI * semi_b), semi_b);
         let theirs = patch(ellipse.a, ellipse.b);
+        // The shaped kernel on the patch's own strips (what the model runs).
+        let mut own = railstab::geometry::elastic::PatchStrips::default();
+        for (k, (&strip_load, &half)) in p.loads.iter().zip(&p.half_length).enumerate() {
+            let strip = &strips[p.first + k];
+            if strip_load > 0.0 {
+                own.s.push(strip.s);
+                own.width.push(strip.width);
+                own.half_length.push(half);
+                own.load.push(strip_load);
+                own.rolling_radius.push(r);
+            }
+        }
+        let shaped = own.shape().unwrap();
+        let shaped_patch = patch(shaped.semi_a, shaped.semi_b);
+        let mut worst_shaped = 0.0f64;
         for (xi, eta, phi) in [
             (1e-4, 0.0, 0.0),
             (0.0, 5e-4, 0.0),
@@ -265,7 +290,15 @@ fn conical_wheel_on_a_cylindrical_rail_head_comes_close_to_hertz() {
                 err < case.creep,
                 "R_rail {r_rail}, creepage {c:?}: {err:.4} muN"
             );
+            let f3 = creep_forces_shaped(&shaped_patch, &shaped.shape, c);
+            let err = (f3.fx - f2.fx).abs().max((f3.fy - f2.fy).abs()) / (0.3 * normal);
+            worst_shaped = worst_shaped.max(err);
         }
+        eprintln!("R_rail {r_rail}: shaped kernel vs Hertz path {worst_shaped:.4} muN");
+        assert!(
+            worst_shaped < case.creep_shaped,
+            "R_rail {r_rail}: shaped {worst_shaped:.4} muN"
+        );
     }
 }
 
