@@ -339,6 +339,7 @@ fn equivalent_table_against_the_exact_elastic_contact_on_run_states() {
         let model = sim.model(&track_case);
         let (mut d_r, mut d_angle, mut d_a, mut d_b, mut d_creep) =
             (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let mut d_shaped = 0.0f64;
         let mut roll = 0.0;
         for x in series.states.iter().skip(series.states.len() / 2) {
             let report = model.contact_report(x);
@@ -396,18 +397,26 @@ fn equivalent_table_against_the_exact_elastic_contact_on_run_states() {
                         creep_forces(&patch(ta, tb), c),
                         creep_forces(&patch(ea, eb), c),
                     );
-                    d_creep = d_creep.max(
-                        (f1.fx - f2.fx).abs().max((f1.fy - f2.fy).abs()) / (0.3 * wheel.normal),
+                    let mu_n = 0.3 * wheel.normal;
+                    d_creep = d_creep.max((f1.fx - f2.fx).abs().max((f1.fy - f2.fy).abs()) / mu_n);
+                    // The model's shaped kernel: the table's interpolated shape against the
+                    // exact contact's own.
+                    let own = exact.kernel_patch();
+                    let (g1, g2) = (
+                        creep_forces_shaped(&patch(ta, tb), &e.shape, c),
+                        creep_forces_shaped(&patch(own.semi_a, own.semi_b), &own.shape, c),
                     );
+                    d_shaped =
+                        d_shaped.max((g1.fx - g2.fx).abs().max((g1.fy - g2.fy).abs()) / mu_n);
                 }
             }
         }
         eprintln!(
-            "{label}: rolling radius {:.1} um, contact angle {:.2} mrad, a {:.1} %, b {:.1} %, creep {:.2} % muN",
-            d_r * 1e6, d_angle * 1e3, d_a * 100.0, d_b * 100.0, d_creep * 100.0
+            "{label}: rolling radius {:.1} um, contact angle {:.2} mrad, a {:.1} %, b {:.1} %, creep {:.2} % muN (ellipse), {:.2} % muN (shaped kernel)",
+            d_r * 1e6, d_angle * 1e3, d_a * 100.0, d_b * 100.0, d_creep * 100.0, d_shaped * 100.0
         );
         assert!(
-            d_r < 1e-4 && d_angle < 0.05 && d_creep < 0.1,
+            d_r < 1e-4 && d_angle < 0.05 && d_creep < 0.1 && d_shaped < 0.1,
             "{label}: the equivalent table is far off"
         );
     }
