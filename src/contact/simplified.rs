@@ -77,10 +77,11 @@
 //! multiply-adds per strip lane to the setup, and [`PatchShape::ellipse`] is the elliptic
 //! kernel bitwise. Built from an elastic patch's strips by
 //! [`PatchStrips::shape`](crate::geometry::elastic::PatchStrips::shape) (each strip's
-//! parabolic bound carrying the strip's own load). On the S1002/UIC60 patches (y_rel 0,
-//! 1, 3 mm, both wheels, the hunting range; `tests/contact.rs`,
+//! parabolic bound carrying the strip's own load); the model's kernel
+//! (`model::forces`, the table carries each wheel's shape). On the S1002/UIC60 patches
+//! (y_rel 0, 1, 3 mm, both wheels, the hunting range; `tests/contact.rs`,
 //! `shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches`) against strip-wise
-//! FASTSIM on the true strips: 1.0-2.6% of mu N with the reference's bound along each
+//! FASTSIM on the true strips: 0.9-2.3% of mu N with the reference's bound along each
 //! strip parabolic, as the kernel's (the elliptic kernel on the equivalent ellipse:
 //! 3.6-13.2%), and 4.8-8.0% against the semi-elliptic bound of the strips' pressure
 //! (ellipse: 10.0-13.8%), the difference being the bound's law along the strip.
