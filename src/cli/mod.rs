@@ -126,6 +126,7 @@ mod tests {
         "turn",
         "inputs",
         "contact",
+        "creep_patch",
     ];
 
     /// Every numeric option of every command takes a value written `-0.0045` or
