@@ -87,11 +87,12 @@ fn bench_batch<R: Real>(c: &mut Criterion, name: &str) {
 fn lopsided_shape<R: Real>() -> PatchShape<R> {
     let mut shape = PatchShape::<f64>::ellipse();
     shape.paraboloid = 0.0;
+    shape.bound = 0.88;
     shape.offset = -0.1;
     for k in 0..SHAPE_SAMPLES {
         let t = PatchShape::<f64>::sample_position(k);
         shape.length[k] = 0.2 * t - 0.1 * t * t;
-        shape.bound[k] = 0.88;
+        shape.creep[k] = 1e-4 * (t * t - 0.3);
     }
     shape.cast()
 }

@@ -47,6 +47,7 @@ fn fs_split_point(num: f32, den: f32, half: f32) -> f32 {
 
 struct FsScaled {
     kx: f32,
+    kxi: f32,
     ky: f32,
     ks_y: f32,
     ks_x: f32,
@@ -73,7 +74,9 @@ fn fs_scaled(pt: Patch, xi: f32, eta: f32, phi: f32) -> FsScaled {
     let ks_x = ks * a * inv_unit;
     let rate = abs(kx) + abs(ky) + abs(ks_y) + abs(ks_x);
     let cap = FS_SLOPE_CAP / max(rate, FS_SLOPE_CAP);
-    return FsScaled(kx * cap, ky * cap, ks_y * cap, ks_x * cap, peak * inv_unit, unit, a, b);
+    let kxi = 0.375 * pt.c11 * g * inv_unit * cap;
+    return FsScaled(kx * cap, kxi, ky * cap, ks_y * cap, ks_x * cap, peak * inv_unit, unit, a,
+                    b);
 }
 
 // One strip: position, half-length, slopes, bound and weight.
@@ -86,15 +89,17 @@ struct FsStrip {
     weight: f32,
 }
 
-// The shape of a non-elliptic patch (`PatchShape`): paraboloid weight, offset of the band's
-// middle, and the strip half-length and bound samples at t_k = -1 + k / 8.
+// The shape of a non-elliptic patch (`PatchShape`): paraboloid weight, bound per unit
+// half-length, offset of the band's middle, and the strip half-length and own-creepage
+// samples at t_k = -1 + k / 8.
 const FS_SHAPE_SAMPLES: u32 = 17u;
 
 struct PatchShape {
     paraboloid: f32,
+    bound: f32,
     offset: f32,
     length: array<f32, FS_SHAPE_SAMPLES>,
-    bound: array<f32, FS_SHAPE_SAMPLES>,
+    creep: array<f32, FS_SHAPE_SAMPLES>,
 }
 
 // Hat function of sample k at t: max(0, 1 - |u - k|), u = 8 (t + 1), with `u - k` formed
@@ -107,9 +112,9 @@ fn fs_hat(t: f32, shift: f32) -> f32 {
 }
 
 // Strip j of the shaped patch (`strips` with `StripLaw for PatchShape`): position t in the
-// Gauss group on its side of the split, half-length and peak bound from the shape's samples
-// (linear interpolation as a sum of hats, `fs_hat`); `kx` is the longitudinal slope at
-// the band's middle.
+// Gauss group on its side of the split, half-length and own creepage from the shape's
+// samples (linear interpolation as a sum of hats, `fs_hat`), the peak bound; `kx` is the
+// longitudinal slope at the band's middle.
 fn fs_strip(k: FsScaled, shape: PatchShape, kx: f32, j: u32, t_split: f32) -> FsStrip {
     // Upper group (j < 4): [t_split, 1]; lower group: [-1, t_split].
     let upper = j < 4u;
@@ -124,64 +129,65 @@ fn fs_strip(k: FsScaled, shape: PatchShape, kx: f32, j: u32, t_split: f32) -> Fs
     // up the invocations of a batch (one case's result then depended on the other cases
     // in its dispatch; `batch_split_into_chunks_equals_one_chunk_per_case`).
     var length = 0.0;
-    var bound = 0.0;
+    var creep = 0.0;
     var hat = 0.0;
     hat = fs_hat(t, 8.0);
     length = length + shape.length[0] * hat;
-    bound = bound + shape.bound[0] * hat;
+    creep = creep + shape.creep[0] * hat;
     hat = fs_hat(t, 7.0);
     length = length + shape.length[1] * hat;
-    bound = bound + shape.bound[1] * hat;
+    creep = creep + shape.creep[1] * hat;
     hat = fs_hat(t, 6.0);
     length = length + shape.length[2] * hat;
-    bound = bound + shape.bound[2] * hat;
+    creep = creep + shape.creep[2] * hat;
     hat = fs_hat(t, 5.0);
     length = length + shape.length[3] * hat;
-    bound = bound + shape.bound[3] * hat;
+    creep = creep + shape.creep[3] * hat;
     hat = fs_hat(t, 4.0);
     length = length + shape.length[4] * hat;
-    bound = bound + shape.bound[4] * hat;
+    creep = creep + shape.creep[4] * hat;
     hat = fs_hat(t, 3.0);
     length = length + shape.length[5] * hat;
-    bound = bound + shape.bound[5] * hat;
+    creep = creep + shape.creep[5] * hat;
     hat = fs_hat(t, 2.0);
     length = length + shape.length[6] * hat;
-    bound = bound + shape.bound[6] * hat;
+    creep = creep + shape.creep[6] * hat;
     hat = fs_hat(t, 1.0);
     length = length + shape.length[7] * hat;
-    bound = bound + shape.bound[7] * hat;
+    creep = creep + shape.creep[7] * hat;
     hat = fs_hat(t, 0.0);
     length = length + shape.length[8] * hat;
-    bound = bound + shape.bound[8] * hat;
+    creep = creep + shape.creep[8] * hat;
     hat = fs_hat(t, -1.0);
     length = length + shape.length[9] * hat;
-    bound = bound + shape.bound[9] * hat;
+    creep = creep + shape.creep[9] * hat;
     hat = fs_hat(t, -2.0);
     length = length + shape.length[10] * hat;
-    bound = bound + shape.bound[10] * hat;
+    creep = creep + shape.creep[10] * hat;
     hat = fs_hat(t, -3.0);
     length = length + shape.length[11] * hat;
-    bound = bound + shape.bound[11] * hat;
+    creep = creep + shape.creep[11] * hat;
     hat = fs_hat(t, -4.0);
     length = length + shape.length[12] * hat;
-    bound = bound + shape.bound[12] * hat;
+    creep = creep + shape.creep[12] * hat;
     hat = fs_hat(t, -5.0);
     length = length + shape.length[13] * hat;
-    bound = bound + shape.bound[13] * hat;
+    creep = creep + shape.creep[13] * hat;
     hat = fs_hat(t, -6.0);
     length = length + shape.length[14] * hat;
-    bound = bound + shape.bound[14] * hat;
+    creep = creep + shape.creep[14] * hat;
     hat = fs_hat(t, -7.0);
     length = length + shape.length[15] * hat;
-    bound = bound + shape.bound[15] * hat;
+    creep = creep + shape.creep[15] * hat;
     hat = fs_hat(t, -8.0);
     length = length + shape.length[16] * hat;
-    bound = bound + shape.bound[16] * hat;
+    creep = creep + shape.creep[16] * hat;
     let root = sqrt(c2);
     let half = root + root * length;
-    let peak = shape.paraboloid * c2 + half * bound;
-    return FsStrip(position, half, kx - k.ks_y * t, k.ks_x * half, k.fill * peak,
-                   weight * len * half);
+    let peak = shape.paraboloid * c2 + shape.bound * half;
+    var slope_x = kx - k.ks_y * t;
+    slope_x = slope_x + k.kxi * creep;
+    return FsStrip(position, half, slope_x, k.ks_x * half, k.fill * peak, weight * len * half);
 }
 
 // Cell i of a march over n cells (`cells` in simplified.rs): centre s, 1 - s^2, the step's

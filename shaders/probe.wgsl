@@ -24,32 +24,33 @@ fn probe_rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
 }
 
-// probe_in: N records of 48 floats (a, b, mu_n, g, c11, c22, c23, xi, eta, phi, pad, pad,
-// then the shape: paraboloid, offset, 17 length and 17 bound samples); probe_out: N records
-// (fx, fy, mz, pad).
+// probe_in: N records of 49 floats (a, b, mu_n, g, c11, c22, c23, xi, eta, phi, pad, pad,
+// then the shape: paraboloid, bound, offset, 17 length and 17 own-creepage samples);
+// probe_out: N records (fx, fy, mz, pad).
 @compute @workgroup_size(64)
 fn probe_creep(@builtin(global_invocation_id) gid: vec3<u32>) {
     let n = arrayLength(&probe_out) / 4u;
     if (gid.x >= n) {
         return;
     }
-    let b = gid.x * 48u;
+    let b = gid.x * 49u;
     let pt = Patch(probe_in[b], probe_in[b + 1u], probe_in[b + 2u], probe_in[b + 3u],
                       probe_in[b + 4u], probe_in[b + 5u], probe_in[b + 6u]);
     // Constant indices only (see fs_strip in fastsim.wgsl).
     let length = array<f32, FS_SHAPE_SAMPLES>(
-        probe_in[b + 14u], probe_in[b + 15u], probe_in[b + 16u], probe_in[b + 17u],
-        probe_in[b + 18u], probe_in[b + 19u], probe_in[b + 20u], probe_in[b + 21u],
-        probe_in[b + 22u], probe_in[b + 23u], probe_in[b + 24u], probe_in[b + 25u],
-        probe_in[b + 26u], probe_in[b + 27u], probe_in[b + 28u], probe_in[b + 29u],
-        probe_in[b + 30u]);
-    let bound = array<f32, FS_SHAPE_SAMPLES>(
-        probe_in[b + 31u], probe_in[b + 32u], probe_in[b + 33u], probe_in[b + 34u],
-        probe_in[b + 35u], probe_in[b + 36u], probe_in[b + 37u], probe_in[b + 38u],
-        probe_in[b + 39u], probe_in[b + 40u], probe_in[b + 41u], probe_in[b + 42u],
-        probe_in[b + 43u], probe_in[b + 44u], probe_in[b + 45u], probe_in[b + 46u],
-        probe_in[b + 47u]);
-    let shape = PatchShape(probe_in[b + 12u], probe_in[b + 13u], length, bound);
+        probe_in[b + 15u], probe_in[b + 16u], probe_in[b + 17u], probe_in[b + 18u],
+        probe_in[b + 19u], probe_in[b + 20u], probe_in[b + 21u], probe_in[b + 22u],
+        probe_in[b + 23u], probe_in[b + 24u], probe_in[b + 25u], probe_in[b + 26u],
+        probe_in[b + 27u], probe_in[b + 28u], probe_in[b + 29u], probe_in[b + 30u],
+        probe_in[b + 31u]);
+    let creep = array<f32, FS_SHAPE_SAMPLES>(
+        probe_in[b + 32u], probe_in[b + 33u], probe_in[b + 34u], probe_in[b + 35u],
+        probe_in[b + 36u], probe_in[b + 37u], probe_in[b + 38u], probe_in[b + 39u],
+        probe_in[b + 40u], probe_in[b + 41u], probe_in[b + 42u], probe_in[b + 43u],
+        probe_in[b + 44u], probe_in[b + 45u], probe_in[b + 46u], probe_in[b + 47u],
+        probe_in[b + 48u]);
+    let shape = PatchShape(probe_in[b + 12u], probe_in[b + 13u], probe_in[b + 14u], length,
+                           creep);
     let f = creep_forces(pt, shape, probe_in[b + 7u], probe_in[b + 8u], probe_in[b + 9u]);
     probe_out[gid.x * 4u] = f.x;
     probe_out[gid.x * 4u + 1u] = f.y;

@@ -3,11 +3,12 @@
 //
 // The table is `ENTRY_FIELDS` f32 per (yaw, y_rel) entry, yaw-major: roll, height shift,
 // then both wheels (rolling radius, contact angle, arm, lead, approach, coeff_a, coeff_b,
-// c11, c22, c23, then the patch shape: paraboloid, offset, 17 length and 17 bound samples;
+// c11, c22, c23, then the patch shape: paraboloid, bound, offset, 17 length and 17
+// own-creepage samples;
 // `PatchShape` of fastsim.wgsl, the stage before this one).
 
-const ENTRY_FIELDS: u32 = 94u;
-const WHEEL_FIELDS: u32 = 46u;
+const ENTRY_FIELDS: u32 = 96u;
+const WHEEL_FIELDS: u32 = 47u;
 const SHAPE_BASE: u32 = 10u;
 
 struct TableInfo {
@@ -79,7 +80,6 @@ fn table_field(c: TableWeights, f: u32) -> f32 {
 // reads them (no private array indexed dynamically: see fs_strip).
 fn table_shape(c: TableWeights, base: u32) -> PatchShape {
     let length = array<f32, FS_SHAPE_SAMPLES>(
-        table_field(c, base + 2u),
         table_field(c, base + 3u),
         table_field(c, base + 4u),
         table_field(c, base + 5u),
@@ -96,9 +96,9 @@ fn table_shape(c: TableWeights, base: u32) -> PatchShape {
         table_field(c, base + 16u),
         table_field(c, base + 17u),
         table_field(c, base + 18u),
-    );
-    let bound = array<f32, FS_SHAPE_SAMPLES>(
         table_field(c, base + 19u),
+    );
+    let creep = array<f32, FS_SHAPE_SAMPLES>(
         table_field(c, base + 20u),
         table_field(c, base + 21u),
         table_field(c, base + 22u),
@@ -115,8 +115,10 @@ fn table_shape(c: TableWeights, base: u32) -> PatchShape {
         table_field(c, base + 33u),
         table_field(c, base + 34u),
         table_field(c, base + 35u),
+        table_field(c, base + 36u),
     );
-    return PatchShape(table_field(c, base), table_field(c, base + 1u), length, bound);
+    return PatchShape(table_field(c, base), table_field(c, base + 1u),
+                      table_field(c, base + 2u), length, creep);
 }
 
 fn table_wheel(c: TableWeights, base: u32) -> WheelEntry {

@@ -330,7 +330,7 @@ fn creep_patch_option_chooses_the_creep_description() {
         after.split_whitespace().next().unwrap().parse().unwrap()
     };
     let (shaped, ellipse) = (v_c("shaped"), v_c("ellipse"));
-    assert!((shaped - 50.77).abs() < 0.05, "shaped v_c {shaped}");
+    assert!((shaped - 51.15).abs() < 0.05, "shaped v_c {shaped}");
     assert!((ellipse - 46.98).abs() < 0.05, "ellipse v_c {ellipse}");
     let bad = railstab(&["linear", "--creep-patch", "round"]);
     assert_eq!(bad.status.code(), Some(2));

@@ -487,8 +487,9 @@ fn nominal_elastic_pair() -> (
 }
 
 /// One wheel's dominant elastic patch at (y_rel, yaw 0) on a pair: its loaded strips as the
-/// strip-wise reference takes them (about the load centre, no rolling-radius offsets), the
-/// shaped kernel's form, the equivalent ellipse and its coefficients.
+/// strip-wise reference takes them (about the load centre, each with its own longitudinal
+/// creepage from its rolling radius, `PatchStrips::own_creepages`), the shaped kernel's
+/// form (with the same creepages), the equivalent ellipse and its coefficients.
 struct ElasticPatchCase {
     strips: Vec<railstab::contact::PatchStrip>,
     shaped: railstab::geometry::elastic::ShapedPatch,
@@ -508,7 +509,9 @@ impl ElasticPatchCase {
         mu: f64,
     ) -> ElasticPatchCase {
         use railstab::contact::PatchStrip;
-        use railstab::geometry::elastic::{dominant_patch, elastic_patch_strips, WheelPose};
+        use railstab::geometry::elastic::{
+            dominant_patch, elastic_patch_strips, StripCreep, WheelPose,
+        };
         let rigid = pair.solve(y, 0.0, 0.0).unwrap();
         let pose = WheelPose {
             pair,
@@ -520,7 +523,14 @@ impl ElasticPatchCase {
         let patches = elastic_patch_strips(&pose, settings).unwrap();
         let total: f64 = patches.iter().map(|p| p.load()).sum();
         let strips = dominant_patch(&patches).unwrap();
-        let shaped = strips.shape().unwrap();
+        // Each strip's own rolling radius, as the model table takes it (the patch's angle).
+        let wheel = railstab::geometry::elastic::elastic_wheel(&pose, settings).unwrap();
+        let creep = StripCreep {
+            contact_angle: wheel.contact.contact_angle,
+            r0: pair.wheel(side).r0,
+        };
+        let shaped = strips.shape(Some(creep)).unwrap();
+        let own = strips.own_creepages(creep);
         let ellipse = Contact {
             a: shaped.semi_a,
             b: shaped.semi_b,
@@ -536,7 +546,7 @@ impl ElasticPatchCase {
                 width: strips.width[k],
                 half_length: strips.half_length[k],
                 load: strips.load[k],
-                xi_offset: 0.0,
+                xi_offset: own[k],
             })
             .collect();
         ElasticPatchCase {
@@ -553,9 +563,10 @@ impl ElasticPatchCase {
 /// The shaped kernel on the S1002/UIC60 elastic patches: both wheels at y_rel 0, 1 and 3 mm
 /// (the dominant patch; every pose here has one), the hunting range of creepages, against
 /// FASTSIM strip by strip on the true strips (400 points per strip, each strip its own
-/// half-length and load, no rolling-radius offsets) with the bound along each strip
-/// semi-elliptic (`fastsim_strips`, the strip's pressure) and parabolic (FASTSIM's law,
-/// what the kernel uses); the elliptic kernel on the equivalent ellipse for comparison.
+/// half-length, load and longitudinal creepage from its rolling radius) with the bound
+/// along each strip semi-elliptic (`fastsim_strips`, the strip's pressure) and parabolic
+/// (FASTSIM's law, what the kernel uses); the elliptic kernel on the equivalent ellipse
+/// (no own creepages) for comparison.
 /// Prints the table; `cargo test --release --test contact shaped -- --nocapture`.
 #[test]
 fn shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches() {
@@ -633,7 +644,7 @@ fn shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches() {
                 shaped.semi_a * 1e3,
                 shaped.semi_b * 1e3,
                 s64.offset,
-                s64.bound[SHAPE_MIDDLE],
+                s64.bound,
             );
             println!(
                 "  vs semi-elliptic strips: max shaped f64 {:.2}% f32 {:.2}% ellipse {:.2}%, \
@@ -664,22 +675,20 @@ fn shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches() {
         100.0 * worst_elliptic,
         100.0 * worst_parabolic
     );
-    // Measured: 8.0% (0.70), 2.3% (0.25).
+    // Measured (each strip's own creepage in both): 8.0% (0.71), 2.4% (0.25).
     assert!(worst_elliptic < 0.09 && ratio_elliptic < 0.8);
     assert!(worst_parabolic < 0.03 && ratio_parabolic < 0.4);
 }
-
-/// Index of the middle sample of a patch shape.
-const SHAPE_MIDDLE: usize = railstab::contact::simplified::SHAPE_SAMPLES / 2;
 
 /// Linear creep stiffness about the creepages of a centred wheelset (no longitudinal or
 /// lateral creepage, the spin of the contact angle): what `linear` and the onset of hunting
 /// see. Central differences (δ = 2e-5) of the forces in ξ and η, on the S1002/UIC60 patches
 /// at y_rel 0 and 1 mm (both wheels) and spins 0, ±0.05, ±0.15 1/m, for the shaped kernel
 /// and the elliptic one on the equivalent ellipse, against strip-wise FASTSIM with the
-/// parabolic bound (the kernel's law, 400 points per strip). Each stiffness (∂fx/∂ξ, ∂fy/∂ξ,
-/// ∂fx/∂η, ∂fy/∂η) is compared relative to the reference's larger diagonal term. Prints the
-/// table: `cargo test --release --test contact stiffness -- --nocapture`.
+/// parabolic bound (the kernel's law, 400 points per strip) and each strip's own
+/// longitudinal creepage (as the kernel's shape carries it). Each stiffness (∂fx/∂ξ,
+/// ∂fy/∂ξ, ∂fx/∂η, ∂fy/∂η) is compared relative to the reference's larger diagonal term.
+/// Prints the table: `cargo test --release --test contact stiffness -- --nocapture`.
 #[test]
 fn shaped_kernel_gives_the_strip_wise_creep_stiffness_about_the_centred_state() {
     use railstab::contact::{creep_forces_shaped, fastsim_strips_with_bound, TractionBound};
@@ -759,9 +768,9 @@ fn shaped_kernel_gives_the_strip_wise_creep_stiffness_about_the_centred_state() 
         100.0 * worst_no_spin,
         100.0 * worst_ellipse
     );
-    // Measured: shaped 5.23% (0.85% without spin; the spin's partial slip lowers ∂fx/∂ξ
-    // 5% more than the 210 strips do), ellipse 5.60%.
-    assert!(worst_shaped < 0.06 && worst_no_spin < 0.01);
+    // Measured, with each strip's own creepage in both: shaped 4.01% (1.59% without spin),
+    // the ellipse (which has none) 8.39%.
+    assert!(worst_shaped < 0.05 && worst_no_spin < 0.02);
 }
 
 /// The shaped kernel's bound law (each strip's parabolic bound carrying that strip's own
@@ -798,7 +807,7 @@ fn strip_load_bound_on_a_hertz_ellipse_against_contacts_exact_theory() {
         own.load.push(load);
         own.rolling_radius.push(0.46);
     }
-    let shaped = own.shape().unwrap();
+    let shaped = own.shape(None).unwrap();
     let shaped_patch = Contact {
         a: shaped.semi_a,
         b: shaped.semi_b,

@@ -273,7 +273,7 @@ fn conical_wheel_on_a_cylindrical_rail_head_comes_close_to_hertz() {
                 own.rolling_radius.push(r);
             }
         }
-        let shaped = own.shape().unwrap();
+        let shaped = own.shape(None).unwrap();
         let shaped_patch = patch(shaped.semi_a, shaped.semi_b);
         let mut worst_shaped = 0.0f64;
         for (xi, eta, phi) in [

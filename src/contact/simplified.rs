@@ -69,22 +69,24 @@
 //!
 //! # Non-elliptic patches ([`creep_forces_shaped`])
 //! The same kernel on a patch described by a [`PatchShape`]: per strip the half-length
-//! and the traction bound's peak interpolated (linearly, [`SHAPE_SAMPLES`] samples across
-//! the patch) from the shape instead of the ellipse's, and the band's middle offset from
-//! the point the forces refer to; the flexibilities, coefficients and units stay the
-//! equivalent ellipse's ([`Patch`]). The strip layout (split line, Gauss strips, cells,
-//! extrapolation) is unchanged, the interpolation adds a fixed `2 x SHAPE_SAMPLES`
-//! multiply-adds per strip lane to the setup, and [`PatchShape::ellipse`] is the elliptic
-//! kernel bitwise. Built from an elastic patch's strips by
+//! and its own longitudinal creepage interpolated (linearly, [`SHAPE_SAMPLES`] samples
+//! across the patch) from the shape instead of the ellipse's, the traction bound's peak
+//! from the half-length, and the band's middle offset from the point the forces refer
+//! to; the flexibilities, coefficients and units stay the equivalent ellipse's
+//! ([`Patch`]). The strip layout (split line, Gauss strips, cells, extrapolation) is
+//! unchanged, the interpolation adds a fixed `2 x SHAPE_SAMPLES` multiply-adds per strip
+//! lane to the setup, and [`PatchShape::ellipse`] gives the elliptic kernel's forces.
+//! Built from an elastic patch's strips by
 //! [`PatchStrips::shape`](crate::geometry::elastic::PatchStrips::shape) (each strip's
-//! parabolic bound carrying the strip's own load); the model's kernel
-//! (`model::forces`, the table carries each wheel's shape). On the S1002/UIC60 patches
-//! (y_rel 0, 1, 3 mm, both wheels, the hunting range; `tests/contact.rs`,
+//! parabolic bound carrying the strip's own load); the model's kernel (`model::forces`,
+//! the table carries each wheel's shape). On the S1002/UIC60 patches (y_rel 0, 1, 3 mm,
+//! both wheels, the hunting range; `tests/contact.rs`,
 //! `shaped_kernel_tracks_strip_wise_fastsim_on_elastic_patches`) against strip-wise
-//! FASTSIM on the true strips: 0.9-2.3% of mu N with the reference's bound along each
-//! strip parabolic, as the kernel's (the elliptic kernel on the equivalent ellipse:
-//! 3.6-13.2%), and 4.8-8.0% against the semi-elliptic bound of the strips' pressure
-//! (ellipse: 10.0-13.8%), the difference being the bound's law along the strip.
+//! FASTSIM on the true strips (with the same own creepages): 0.9-2.4% of mu N with the
+//! reference's bound along each strip parabolic, as the kernel's (the elliptic kernel on
+//! the equivalent ellipse: 3.6-13.1%), and 4.9-8.0% against the semi-elliptic bound of the
+//! strips' pressure (ellipse: 10.0-13.8%), the difference being the bound's law along the
+//! strip.
 //! Cost (`benches/contact.rs`, the same 2-core VM under load, against the elliptic kernel
 //! in the same runs): f32 2.5 M/s one per call (elliptic 3.0), 3.2-4.4 M/s in batches of
 //! 4 (5.5-6.1); f64 1.7 M/s (2.0-2.1), 1.8-2.0 M/s (2.2-2.5). With 9 samples the setup
@@ -221,32 +223,37 @@ pub const SHAPE_SAMPLES: usize = 17;
 /// mirrors a WGSL struct), relative to the equivalent ellipse of its [`Patch`] (semi-axes
 /// `a`, `b`): `t = y / b` across the patch, measured from the middle of the loaded band.
 ///
-/// At a strip at `t` (the kernel's strip positions, `c2 = 1 - t^2`), with `L(t)` and `B(t)`
-/// the linear interpolations of [`length`](Self::length) and [`bound`](Self::bound) in the
-/// samples (the kernel forms it as a sum of hat functions, `max(0, 1 - |u - k|)`: no
+/// At a strip at `t` (the kernel's strip positions, `c2 = 1 - t^2`), with `L(t)` and `X(t)`
+/// the linear interpolations of [`length`](Self::length) and [`creep`](Self::creep) in the
+/// samples (the kernel forms them as sums of hat functions, `max(0, 1 - |u - k|)`: no
 /// division, no data-dependent index):
 /// * half-length over `a`: `l = sqrt(c2) (1 + L(t))`;
 /// * peak traction bound at the strip's middle (the bound along the strip is parabolic, as
 ///   in the elliptic kernel), over the ellipse's peak `2 mu N / (pi a b)`:
-///   `paraboloid c2 + l B(t)`.
+///   `paraboloid c2 + bound l`;
+/// * longitudinal creepage: the contact's `xi` plus `X(t)`, the strip's own rolling radius
+///   beyond what the spin creepage already carries (its linear part across the patch).
 ///
-/// [`ellipse`](Self::ellipse) (`L = B = 0`, `paraboloid = 1`) is the elliptic kernel
-/// exactly: `l = sqrt(c2)` and Kalker's paraboloid `c2`. A patch whose strips carry
+/// [`ellipse`](Self::ellipse) (`L = X = 0`, `paraboloid = 1`, `bound = 0`) is the elliptic
+/// kernel exactly: `l = sqrt(c2)` and Kalker's paraboloid `c2`. A patch whose strips carry
 /// semi-elliptic pressure with a peak proportional to the strip's half-length, `p0 = C l`
 /// (Kik and Piotrowski's, see [`super::elastic`]), has, when each strip's parabolic bound
 /// carries that strip's load `mu q`, the peak bound `3 mu q / (4 l) = (3 pi / 8) mu C l`:
-/// `paraboloid = 0` and a constant `B` (so the bound samples cost no accuracy). The length
-/// is stored as a ratio to the ellipse's because a patch's half-length falls to zero at its
-/// edges like the ellipse's (`~ sqrt(distance)`): the ratio stays bounded there and
-/// interpolates well, where `l / a` itself does not.
+/// `paraboloid = 0` and one constant `bound` over the patch. The length is stored as a
+/// ratio to the ellipse's because a patch's half-length falls to zero at its edges like the
+/// ellipse's (`~ sqrt(distance)`): the ratio stays bounded there and interpolates well,
+/// where `l / a` itself does not.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PatchShape<R> {
     /// `l / (a sqrt(1 - t^2)) - 1` at the samples: the strip half-length relative to the
     /// equivalent ellipse's.
     pub length: [R; SHAPE_SAMPLES],
-    /// The part of the strip's peak bound proportional to its half-length, over
-    /// `2 mu N / (pi a b)` per unit `l / a`, at the samples.
-    pub bound: [R; SHAPE_SAMPLES],
+    /// Longitudinal creepage of the strip beyond the contact's `xi` and the spin's linear
+    /// part, at the samples [-].
+    pub creep: [R; SHAPE_SAMPLES],
+    /// The part of the strips' peak bound proportional to their half-length, over
+    /// `2 mu N / (pi a b)` per unit `l / a`.
+    pub bound: R,
     /// Weight of Kalker's paraboloid `1 - t^2` in the bound (1 for the ellipse).
     pub paraboloid: R,
     /// Middle of the loaded band over `b`, from the point the forces and spin refer to
@@ -266,7 +273,8 @@ impl<R: Real> PatchShape<R> {
     pub fn ellipse() -> PatchShape<R> {
         PatchShape {
             length: [R::zero(); SHAPE_SAMPLES],
-            bound: [R::zero(); SHAPE_SAMPLES],
+            creep: [R::zero(); SHAPE_SAMPLES],
+            bound: R::zero(),
             paraboloid: R::one(),
             offset: R::zero(),
         }
@@ -276,7 +284,8 @@ impl<R: Real> PatchShape<R> {
     pub fn cast<S: Real>(&self) -> PatchShape<S> {
         PatchShape {
             length: self.length.map(|x| S::of(x.as_f64())),
-            bound: self.bound.map(|x| S::of(x.as_f64())),
+            creep: self.creep.map(|x| S::of(x.as_f64())),
+            bound: S::of(self.bound.as_f64()),
             paraboloid: S::of(self.paraboloid.as_f64()),
             offset: S::of(self.offset.as_f64()),
         }
@@ -287,7 +296,7 @@ impl<R: Real> PatchShape<R> {
     pub fn mirrored(&self) -> PatchShape<R> {
         let mut out = *self;
         out.length.reverse();
-        out.bound.reverse();
+        out.creep.reverse();
         out.offset = -self.offset;
         out
     }
@@ -301,7 +310,7 @@ impl<R: Real> PatchShape<R> {
     /// (what the kernel uses; for tests and callers).
     pub fn strip_at(&self, t: R) -> (R, R) {
         let c2 = max_of(R::one() - t * t, R::zero());
-        let (half, bound) = StripLaw::strips(self, &[t; STRIPS], &[c2; STRIPS]);
+        let (half, bound, _) = StripLaw::strips(self, &[t; STRIPS], &[c2; STRIPS]);
         (half[0], bound[0])
     }
 }
@@ -309,9 +318,12 @@ impl<R: Real> PatchShape<R> {
 /// How the kernel's strips get their half-length and bound: the ellipse (the code of the
 /// elliptic kernel, unchanged) or a [`PatchShape`].
 trait StripLaw<R: Real>: Copy {
-    /// Half-length over `a` and peak bound over the unit bound of the strips at `t`
-    /// (`c2 = 1 - t^2`, floored at 0), lane by lane.
-    fn strips(&self, t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS]);
+    /// Whether the strips have longitudinal creepages of their own (the third array of
+    /// [`strips`](Self::strips); the ellipse's code does not add them).
+    const OWN_CREEP: bool;
+    /// Half-length over `a`, peak bound over the unit bound and own longitudinal creepage
+    /// of the strips at `t` (`c2 = 1 - t^2`, floored at 0), lane by lane.
+    fn strips(&self, t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS], [R; STRIPS]);
     /// Longitudinal stick slope at `t = 0` from the one at the reference point.
     fn slope_at_middle(&self, kx: R, ks_y: R) -> R;
     /// Lateral position over `b` from the reference point of the strip at `t`.
@@ -323,9 +335,14 @@ trait StripLaw<R: Real>: Copy {
 struct Ellipse;
 
 impl<R: Real> StripLaw<R> for Ellipse {
+    const OWN_CREEP: bool = false;
     #[inline(always)]
-    fn strips(&self, _t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS]) {
-        (c2.map(|c| c.sqrt()), *c2)
+    fn strips(
+        &self,
+        _t: &[R; STRIPS],
+        c2: &[R; STRIPS],
+    ) -> ([R; STRIPS], [R; STRIPS], [R; STRIPS]) {
+        (c2.map(|c| c.sqrt()), *c2, [R::zero(); STRIPS])
     }
     #[inline(always)]
     fn slope_at_middle(&self, kx: R, _ks_y: R) -> R {
@@ -338,8 +355,9 @@ impl<R: Real> StripLaw<R> for Ellipse {
 }
 
 impl<R: Real> StripLaw<R> for PatchShape<R> {
+    const OWN_CREEP: bool = true;
     #[inline(always)]
-    fn strips(&self, t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS]) {
+    fn strips(&self, t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS], [R; STRIPS]) {
         // Linear interpolation as a sum of hats max(0, 1 - |u - k|), u = (t + 1)(K - 1)/2,
         // the sample loop outside, the lanes inside. `u - k` is formed as
         // `t (K - 1)/2 + ((K - 1)/2 - k)` (the product exact, one rounding) and the
@@ -347,15 +365,15 @@ impl<R: Real> StripLaw<R> for PatchShape<R> {
         // regrouped such sums with constants in some builds of the WGSL twin and not in
         // others, and these forms leave it none, so the twin stays bitwise equal.
         let scale = R::of(0.5 * (SHAPE_SAMPLES - 1) as f64);
-        let (mut length, mut bound) = ([R::zero(); STRIPS], [R::zero(); STRIPS]);
+        let (mut length, mut creep) = ([R::zero(); STRIPS], [R::zero(); STRIPS]);
         for k in 0..SHAPE_SAMPLES {
             let shift = R::of(0.5 * (SHAPE_SAMPLES - 1) as f64 - k as f64);
-            let (dl, db) = (self.length[k], self.bound[k]);
+            let (dl, dx) = (self.length[k], self.creep[k]);
             for j in 0..STRIPS {
                 let d = t[j] * scale + shift;
                 let hat = max_of(R::one() - max_of(d, -d), R::zero());
                 length[j] += dl * hat;
-                bound[j] += db * hat;
+                creep[j] += dx * hat;
             }
         }
         let mut half = [R::zero(); STRIPS];
@@ -363,9 +381,9 @@ impl<R: Real> StripLaw<R> for PatchShape<R> {
         for j in 0..STRIPS {
             let root = c2[j].sqrt();
             half[j] = root + root * length[j];
-            peak[j] = self.paraboloid * c2[j] + half[j] * bound[j];
+            peak[j] = self.paraboloid * c2[j] + self.bound * half[j];
         }
-        (half, peak)
+        (half, peak, creep)
     }
     #[inline(always)]
     fn slope_at_middle(&self, kx: R, ks_y: R) -> R {
@@ -378,8 +396,9 @@ impl<R: Real> StripLaw<R> for PatchShape<R> {
 }
 
 impl<R: Real> StripLaw<R> for &PatchShape<R> {
+    const OWN_CREEP: bool = true;
     #[inline(always)]
-    fn strips(&self, t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS]) {
+    fn strips(&self, t: &[R; STRIPS], c2: &[R; STRIPS]) -> ([R; STRIPS], [R; STRIPS], [R; STRIPS]) {
         (*self).strips(t, c2)
     }
     #[inline(always)]
@@ -423,6 +442,8 @@ const SLOPE_CAP: f64 = 1e5;
 struct Scaled<R> {
     /// Longitudinal stick slope at `y = 0`, `a kx / unit`.
     kx: R,
+    /// The same per unit longitudinal creepage (for the strips' own creepages).
+    kxi: R,
     /// Lateral stick slope at `x = 0`.
     ky: R,
     /// Spin term of the longitudinal slope per unit `y / b`.
@@ -461,6 +482,7 @@ fn scaled<R: Real>(patch: &Patch<R>, creepage: Creepage<R>) -> Scaled<R> {
     let cap = R::of(SLOPE_CAP) / max_of(rate, R::of(SLOPE_CAP));
     Scaled {
         kx: kx * cap,
+        kxi: R::of(0.375) * patch.c11 * g * inv_unit * cap,
         ky: ky * cap,
         ks_y: ks_y * cap,
         ks_x: ks_x * cap,
@@ -514,11 +536,14 @@ fn strips<R: Real, S: StripLaw<R>>(k: &Scaled<R>, shape: &S) -> Strips<R> {
         t[j] = lo + len[j] * R::of(frac);
         c2[j] = max_of(one - t[j] * t[j], R::zero());
     }
-    let (half, bound) = shape.strips(&t, &c2);
+    let (half, bound, creep) = shape.strips(&t, &c2);
     for j in 0..STRIPS {
         st.t[j] = shape.position(t[j]);
         st.half[j] = half[j];
         st.slope_x[j] = kx - k.ks_y * t[j];
+        if S::OWN_CREEP {
+            st.slope_x[j] += k.kxi * creep[j];
+        }
         st.spin_s[j] = k.ks_x * half[j];
         st.bound[j] = k.fill * bound[j];
         st.weight[j] = R::of(STRIP_LAYOUT[j][5]) * len[j] * half[j];
@@ -975,15 +1000,17 @@ mod tests {
         assert_eq!((zero.fx, zero.fy, zero.mz), (0.0, 0.0, 0.0));
     }
 
-    /// A non-elliptic test shape: longer strips on one side, a bound that varies.
+    /// A non-elliptic test shape: longer strips on one side, both bound terms, strips
+    /// with creepages of their own.
     fn lopsided_shape() -> PatchShape<f64> {
         let mut shape = PatchShape::ellipse();
         shape.paraboloid = 0.2;
+        shape.bound = 0.9;
         shape.offset = -0.15;
         for k in 0..SHAPE_SAMPLES {
             let t = PatchShape::<f64>::sample_position(k);
             shape.length[k] = 0.3 * t - 0.1 * t * t;
-            shape.bound[k] = 0.9 + 0.2 * t;
+            shape.creep[k] = 2e-4 * (t * t - 0.3);
         }
         shape
     }
@@ -1021,25 +1048,54 @@ mod tests {
         }
     }
 
-    /// The interpolation is the samples' at the samples and linear between them.
+    /// The interpolation is the samples' at the samples and linear between them; the bound
+    /// is the paraboloid's plus `bound` times the half-length.
     #[test]
     fn shape_interpolates_its_samples_linearly() {
         let shape = lopsided_shape();
         let strip = |t: f64| {
             let (half, bound) = shape.strip_at(t);
-            let e = (1.0 - t * t).sqrt();
-            (half / e - 1.0, (bound - 0.2 * e * e) / half)
+            let e2 = 1.0 - t * t;
+            assert!((bound - (0.2 * e2 + 0.9 * half)).abs() < 1e-14, "{t}");
+            let (_, _, creep) = StripLaw::strips(&shape, &[t; STRIPS], &[e2; STRIPS]);
+            (half / e2.sqrt() - 1.0, creep[0])
         };
         for k in 1..SHAPE_SAMPLES - 1 {
             let t = PatchShape::<f64>::sample_position(k);
-            let (l, b) = strip(t);
-            assert!((l - shape.length[k]).abs() < 1e-14 && (b - shape.bound[k]).abs() < 1e-14);
+            let (l, x) = strip(t);
+            assert!((l - shape.length[k]).abs() < 1e-14 && (x - shape.creep[k]).abs() < 1e-18);
             let t_next = PatchShape::<f64>::sample_position(k + 1);
-            let (l, b) = strip(0.75 * t + 0.25 * t_next);
+            let (l, x) = strip(0.75 * t + 0.25 * t_next);
             let l_lin = 0.75 * shape.length[k] + 0.25 * shape.length[k + 1];
-            let b_lin = 0.75 * shape.bound[k] + 0.25 * shape.bound[k + 1];
-            assert!((l - l_lin).abs() < 1e-14 && (b - b_lin).abs() < 1e-14);
+            let x_lin = 0.75 * shape.creep[k] + 0.25 * shape.creep[k + 1];
+            assert!((l - l_lin).abs() < 1e-14 && (x - x_lin).abs() < 1e-18);
         }
+    }
+
+    /// A uniform own creepage of the strips acts as that much more `xi` (to the kernel's
+    /// quadrature: the strips are split at the zero line of the contact's own slip, which
+    /// the uniform part moves).
+    #[test]
+    fn uniform_strip_creepage_is_more_xi() {
+        let load = 3.0e4;
+        let patch = tread_patch::<f64>(0.7, load);
+        let mut shape = lopsided_shape();
+        shape.creep = [4e-4; SHAPE_SAMPLES];
+        let mut plain = shape;
+        plain.creep = [0.0; SHAPE_SAMPLES];
+        let mut worst = 0.0f64;
+        for c in creepage_grid() {
+            let more = Creepage {
+                xi: c.xi + 4e-4,
+                ..c
+            };
+            let (f1, f2) = (
+                creep_forces_shaped(&patch, &shape, c),
+                creep_forces_shaped(&patch, &plain, more),
+            );
+            worst = worst.max((f1.fx - f2.fx).abs().max((f1.fy - f2.fy).abs()) / load);
+        }
+        assert!(worst < 0.02, "{worst}");
     }
 
     /// Builds and batching agree bitwise on a non-elliptic shape too; the forces stay

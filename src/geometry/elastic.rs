@@ -111,10 +111,11 @@ impl ElasticWheel {
         for (p, share) in self.patches().iter().zip(self.load_shares()) {
             let s = &p.shape;
             shape.paraboloid += share * s.paraboloid;
+            shape.bound += share * s.bound;
             offset_length += share * s.offset * p.semi_b;
             for k in 0..SHAPE_SAMPLES {
                 shape.length[k] += share * s.length[k];
-                shape.bound[k] += share * s.bound[k];
+                shape.creep[k] += share * s.creep[k];
             }
         }
         shape.offset = offset_length / semi_b;
@@ -273,6 +274,10 @@ fn summarise(patch: &PatchLoad, sliced: &Sliced, pose: &WheelPose<'_>) -> PatchS
     // Only the loaded strips are described: an unloaded one adds nothing to the means.
     let (strips, contacts) = patch_strips(patch, sliced, pose);
     let (contact, _) = weighted_contact(&contacts, &strips.load);
+    let own_creep = StripCreep {
+        contact_angle: contact.contact_angle,
+        r0: pose.pair.wheel(pose.side).r0,
+    };
     let semi_b = 0.5 * patch.width(&sliced.strips);
     let area = patch.area(&sliced.strips);
     PatchSummary {
@@ -285,7 +290,7 @@ fn summarise(patch: &PatchLoad, sliced: &Sliced, pose: &WheelPose<'_>) -> PatchS
         },
         semi_b,
         penetration: patch.penetration,
-        shape: match (strips.shape(), pose.side) {
+        shape: match (strips.shape(Some(own_creep)), pose.side) {
             (None, _) => PatchShape::ellipse(),
             (Some(s), WheelSide::Left) => s.shape,
             (Some(s), WheelSide::Right) => s.shape.mirrored(),
@@ -449,20 +454,39 @@ impl PatchStrips {
         self.load.iter().sum()
     }
 
-    /// The patch's [`PatchShape`] (`None` without a loaded strip of positive length).
+    /// Each strip's own longitudinal creepage beyond the contact's and the spin's linear
+    /// part: `-((r - r_c) + sin(γ) (s - s_c)) / r0`, with `r_c` and `s_c` the load-weighted
+    /// rolling radius and position and γ the contact angle the spin creepage is formed from
+    /// (the kernel's slip `xi - phi y` already carries `-sin(γ) (s - s_c) / r0`). Zero on a
+    /// cone; its load-weighted mean is zero.
+    pub fn own_creepages(&self, creep: StripCreep) -> Vec<f64> {
+        let n = self.load();
+        let mean = |f: &dyn Fn(usize) -> f64| {
+            (0..self.s.len()).map(|k| self.load[k] * f(k)).sum::<f64>() / n
+        };
+        let (r_c, s_c) = (mean(&|k| self.rolling_radius[k]), mean(&|k| self.s[k]));
+        let sin = creep.contact_angle.sin();
+        (0..self.s.len())
+            .map(|k| -((self.rolling_radius[k] - r_c) + sin * (self.s[k] - s_c)) / creep.r0)
+            .collect()
+    }
+
+    /// The patch's [`PatchShape`] (`None` without a loaded strip of positive length); the
+    /// strips' own creepages ([`own_creepages`](Self::own_creepages)) with `creep`, none
+    /// without.
     ///
     /// The band runs from the outer edge of the first loaded strip to that of the last; its
     /// half-width is `b` and `t = (s - middle) / b`. Per strip: the half-length over the
-    /// ellipse's, `l / (a sqrt(1 - t^2)) - 1`, and the bound's factor that makes the
-    /// strip's parabolic traction bound carry the strip's own load `mu q` (`q` its load
-    /// per unit width): peak `3 mu q / (4 l)`, over `2 mu N / (pi a b)` and per unit
+    /// ellipse's, `l / (a sqrt(1 - t^2)) - 1`, the own creepage, and the bound's factor that
+    /// makes the strip's parabolic traction bound carry the strip's own load `mu q` (`q` its
+    /// load per unit width): peak `3 mu q / (4 l)`, over `2 mu N / (pi a b)` and per unit
     /// `l / a`, `3 pi a^2 b q / (8 N l^2)` (constant over a Kik–Piotrowski patch, whose
-    /// pressure peak is proportional to `l`), with `paraboloid = 0`. Each inner sample takes
-    /// the linear interpolation of these per-strip values at `t_k` (the outermost strip's
-    /// value beyond the outermost strip centres), the two end samples the linear
-    /// extrapolation of their neighbours. The forces then refer to the load centre, the
-    /// point the patch's contact geometry describes.
-    pub fn shape(&self) -> Option<ShapedPatch> {
+    /// pressure peak is proportional to `l`: `bound` is its load-weighted mean), with
+    /// `paraboloid = 0`. Each inner sample takes the linear interpolation of the per-strip
+    /// values at `t_k` (the outermost strip's value beyond the outermost strip centres), the
+    /// two end samples the linear extrapolation of their neighbours. The forces then refer
+    /// to the load centre, the point the patch's contact geometry describes.
+    pub fn shape(&self, creep: Option<StripCreep>) -> Option<ShapedPatch> {
         let loaded: Vec<usize> = (0..self.s.len())
             .filter(|&k| self.load[k] > 0.0 && self.half_length[k] > 0.0 && self.width[k] > 0.0)
             .collect();
@@ -481,8 +505,9 @@ impl PatchStrips {
             .map(|&k| self.s[k] * self.load[k])
             .sum::<f64>()
             / n;
-        // Per loaded strip: t, length deviation, bound factor.
-        let per_strip: Vec<(f64, f64, f64)> = loaded
+        let own = creep.map_or_else(|| vec![0.0; self.s.len()], |c| self.own_creepages(c));
+        // Per loaded strip: t, length deviation, own creepage, bound factor.
+        let per_strip: Vec<[f64; 4]> = loaded
             .iter()
             .map(|&k| {
                 let t = (self.s[k] - middle) / b;
@@ -490,36 +515,39 @@ impl PatchStrips {
                 let ellipse = a * (1.0 - t * t).max(0.0).sqrt();
                 let q = self.load[k] / self.width[k];
                 let bound = 3.0 * std::f64::consts::PI * a * a * b * q / (8.0 * n * l * l);
-                (t, l / ellipse - 1.0, bound)
+                [t, l / ellipse - 1.0, own[k], bound]
             })
             .collect();
-        let at = |t: f64| -> (f64, f64) {
-            let j = per_strip.partition_point(|p| p.0 < t);
+        let at = |t: f64, field: usize| -> f64 {
+            let j = per_strip.partition_point(|p| p[0] < t);
             if j == 0 {
-                let p = per_strip[0];
-                return (p.1, p.2);
+                return per_strip[0][field];
             }
             if j == per_strip.len() {
-                let p = per_strip[j - 1];
-                return (p.1, p.2);
+                return per_strip[j - 1][field];
             }
             let (p, q) = (per_strip[j - 1], per_strip[j]);
-            let f = (t - p.0) / (q.0 - p.0);
-            (p.1 + f * (q.1 - p.1), p.2 + f * (q.2 - p.2))
+            p[field] + (t - p[0]) / (q[0] - p[0]) * (q[field] - p[field])
         };
         let mut shape = PatchShape::ellipse();
         shape.paraboloid = 0.0;
+        shape.bound = loaded
+            .iter()
+            .zip(&per_strip)
+            .map(|(&k, p)| self.load[k] * p[3])
+            .sum::<f64>()
+            / n;
         shape.offset = (middle - centre) / b;
         for k in 1..SHAPE_SAMPLES - 1 {
-            let (length, bound) = at(PatchShape::<f64>::sample_position(k));
-            shape.length[k] = length;
-            shape.bound[k] = bound;
+            let t = PatchShape::<f64>::sample_position(k);
+            shape.length[k] = at(t, 1);
+            shape.creep[k] = at(t, 2);
         }
         // The end samples (t = ±1) extrapolated linearly from their two neighbours: the
         // outermost strip's own ratio depends on where the band's true edge falls inside
         // it (the band is whole strips), and jumps from one table entry to the next.
         let last = SHAPE_SAMPLES - 1;
-        for samples in [&mut shape.length, &mut shape.bound] {
+        for samples in [&mut shape.length, &mut shape.creep] {
             samples[0] = 2.0 * samples[1] - samples[2];
             samples[last] = 2.0 * samples[last - 1] - samples[last - 2];
         }
@@ -531,6 +559,14 @@ impl PatchStrips {
             normal_force: n,
         })
     }
+}
+
+/// What a patch's strips' own longitudinal creepages are formed with: the contact angle of
+/// the spin creepage and the wheel's nominal rolling radius [m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StripCreep {
+    pub contact_angle: f64,
+    pub r0: f64,
 }
 
 /// The patch of a wheel the shaped kernel describes: the one with the most load (`None`
@@ -572,7 +608,7 @@ mod tests {
     #[test]
     fn hertz_ellipse_strips_give_the_ellipse_and_a_constant_bound() {
         let (a, b) = (6e-3, 4e-3);
-        let shaped = elliptic_strips(a, b, 400, 0.0).shape().unwrap();
+        let shaped = elliptic_strips(a, b, 400, 0.0).shape(None).unwrap();
         assert!((shaped.semi_b - b).abs() < 1e-15);
         assert!((shaped.semi_a / a - 1.0).abs() < 1e-4, "{}", shaped.semi_a);
         assert!(shaped.shape.offset.abs() < 1e-12 && (shaped.centre - 0.02).abs() < 1e-12);
@@ -584,8 +620,38 @@ mod tests {
                 "{k}: {:?}",
                 shaped.shape
             );
-            assert!((shaped.shape.bound[k] / factor - 1.0).abs() < 1e-3, "{k}");
         }
+        assert!((shaped.shape.bound / factor - 1.0).abs() < 1e-3);
+        assert_eq!(shaped.shape.creep, [0.0; SHAPE_SAMPLES]);
+    }
+
+    /// A cone's strips (rolling radius linear along the band at the spin's slope) have no
+    /// creepage of their own; a radius that bulges in the middle gives the middle strips a
+    /// more negative creepage (a larger radius travels further per turn) and the edges a
+    /// positive one, with zero load-weighted mean.
+    #[test]
+    fn own_creepages_are_the_rolling_radius_beyond_the_spins_part() {
+        let mut strips = elliptic_strips(6e-3, 4e-3, 200, 0.0);
+        let (angle, r0) = (0.04f64, 0.46);
+        let creep = StripCreep {
+            contact_angle: angle,
+            r0,
+        };
+        for k in 0..strips.s.len() {
+            strips.rolling_radius[k] = 0.46 - angle.sin() * (strips.s[k] - 0.02);
+        }
+        assert!(strips.own_creepages(creep).iter().all(|x| x.abs() < 1e-15));
+        for k in 0..strips.s.len() {
+            let t = (strips.s[k] - 0.02) / 4e-3;
+            strips.rolling_radius[k] += 1e-4 * (1.0 - t * t);
+        }
+        let own = strips.own_creepages(creep);
+        let middle = strips.s.len() / 2;
+        assert!(own[middle] < 0.0 && own[0] > 0.0);
+        let mean: f64 = (0..own.len()).map(|k| own[k] * strips.load[k]).sum::<f64>();
+        assert!(mean.abs() < 1e-12 * strips.load());
+        let shaped = strips.shape(Some(creep)).unwrap();
+        assert!(shaped.shape.creep[SHAPE_SAMPLES / 2] < 0.0);
     }
 
     /// More load on the `+t` side moves the load centre there: the band's middle lies on
@@ -593,7 +659,7 @@ mod tests {
     #[test]
     fn offset_is_the_band_middle_from_the_load_centre() {
         let b = 4e-3;
-        let shaped = elliptic_strips(6e-3, b, 400, 0.5).shape().unwrap();
+        let shaped = elliptic_strips(6e-3, b, 400, 0.5).shape(None).unwrap();
         // Centre of (1 - t^2)(1 + t/2) over [-1, 1]: (1/2) (4/15) / (4/3) = 0.1.
         assert!(
             (shaped.shape.offset + 0.1).abs() < 1e-4,
@@ -602,6 +668,6 @@ mod tests {
         );
         assert!((shaped.centre - (0.02 + 0.1 * b)).abs() < 1e-7);
         assert_eq!(dominant_patch(&[PatchStrips::default()]), None);
-        assert!(PatchStrips::default().shape().is_none());
+        assert!(PatchStrips::default().shape(None).is_none());
     }
 }

@@ -16,9 +16,9 @@ use crate::Real;
 pub const WHEEL_FIELDS: usize = SHAPE_BASE + SHAPE_FIELDS;
 /// Index of the shape within a wheel's fields.
 pub const SHAPE_BASE: usize = 10;
-/// Floats of a [`PatchShape`] in an entry: paraboloid, offset, the length samples, the bound
-/// samples.
-pub const SHAPE_FIELDS: usize = 2 + 2 * SHAPE_SAMPLES;
+/// Floats of a [`PatchShape`] in an entry: paraboloid, bound, offset, the length samples, the
+/// own-creepage samples.
+pub const SHAPE_FIELDS: usize = 3 + 2 * SHAPE_SAMPLES;
 /// Floats per entry: roll, height shift, then both wheels.
 pub const ENTRY_FIELDS: usize = 2 + 2 * WHEEL_FIELDS;
 
@@ -220,9 +220,10 @@ fn with_shape(head: [f64; SHAPE_BASE], shape: &PatchShape<f64>) -> [f64; WHEEL_F
     out[..SHAPE_BASE].copy_from_slice(&head);
     let tail = &mut out[SHAPE_BASE..];
     tail[0] = shape.paraboloid;
-    tail[1] = shape.offset;
-    tail[2..2 + SHAPE_SAMPLES].copy_from_slice(&shape.length);
-    tail[2 + SHAPE_SAMPLES..].copy_from_slice(&shape.bound);
+    tail[1] = shape.bound;
+    tail[2] = shape.offset;
+    tail[3..3 + SHAPE_SAMPLES].copy_from_slice(&shape.length);
+    tail[3 + SHAPE_SAMPLES..].copy_from_slice(&shape.creep);
     out
 }
 
@@ -316,9 +317,10 @@ impl<R: Real> WheelEntry<R> {
             c23: w[9],
             shape: PatchShape {
                 paraboloid: shape[0],
-                offset: shape[1],
-                length: samples(2),
-                bound: samples(2 + SHAPE_SAMPLES),
+                bound: shape[1],
+                offset: shape[2],
+                length: samples(3),
+                creep: samples(3 + SHAPE_SAMPLES),
             },
         }
     }

@@ -200,11 +200,12 @@ fn wgsl_fastsim_matches_rust_kernel_on_creepage_grid() {
     let Some(ctx) = gpu() else { return };
     let mut lopsided = PatchShape::<f32>::ellipse();
     lopsided.paraboloid = 0.2;
+    lopsided.bound = 0.9;
     lopsided.offset = -0.15;
     for k in 0..SHAPE_SAMPLES {
         let t = PatchShape::<f64>::sample_position(k) as f32;
         lopsided.length[k] = 0.3 * t - 0.1 * t * t;
-        lopsided.bound[k] = 0.9 + 0.2 * t;
+        lopsided.creep[k] = 2e-4 * (t * t - 0.3);
     }
     let shapes = [PatchShape::ellipse(), lopsided];
     let mut inputs = Vec::new();
@@ -254,11 +255,16 @@ fn wgsl_fastsim_matches_rust_kernel_on_creepage_grid() {
     let software = ctx.adapter.info.device_type == wgpu::DeviceType::Cpu;
     let mut worst = 0.0f64;
     for ((patch, shape, c), g) in inputs.iter().zip(&gpu) {
-        let cpu = if *shape == PatchShape::ellipse() {
-            creep_forces(patch, *c)
-        } else {
-            creep_forces_shaped(patch, shape, *c)
-        };
+        // The shaped kernel on the ellipse's shape adds the strips' (zero) own creepages,
+        // which may turn a -0 into +0: the elliptic kernel is compared by value.
+        let cpu = creep_forces_shaped(patch, shape, *c);
+        if *shape == PatchShape::ellipse() {
+            let e = creep_forces(patch, *c);
+            assert!(
+                e.fx == cpu.fx && e.fy == cpu.fy && e.mz == cpu.mz,
+                "{e:?} {cpu:?}"
+            );
+        }
         assert!(
             g.fx.is_finite() && g.fy.is_finite() && g.mz.is_finite(),
             "{patch:?} {c:?}: gpu {g:?}"
