@@ -219,6 +219,9 @@ pub struct Patch<R> {
 /// Samples of a [`PatchShape`] across the patch, at `t_k = -1 + 2k / (SHAPE_SAMPLES - 1)`.
 pub const SHAPE_SAMPLES: usize = 17;
 
+/// Floats of a [`PatchShape`] as flat data ([`PatchShape::to_fields`]).
+pub const SHAPE_FIELDS: usize = 3 + 2 * SHAPE_SAMPLES;
+
 /// The shape of a non-elliptic patch in a compact, fixed-size form (one per contact, `Copy`,
 /// mirrors a WGSL struct), relative to the equivalent ellipse of its [`Patch`] (semi-axes
 /// `a`, `b`): `t = y / b` across the patch, measured from the middle of the loaded band.
@@ -299,6 +302,32 @@ impl<R: Real> PatchShape<R> {
         out.creep.reverse();
         out.offset = -self.offset;
         out
+    }
+
+    /// The shape as flat floats, the order the GPU buffers use: paraboloid, bound, offset,
+    /// the length samples, the own-creepage samples.
+    pub fn to_fields(&self) -> [R; SHAPE_FIELDS] {
+        let mut out = [R::zero(); SHAPE_FIELDS];
+        out[0] = self.paraboloid;
+        out[1] = self.bound;
+        out[2] = self.offset;
+        out[3..3 + SHAPE_SAMPLES].copy_from_slice(&self.length);
+        out[3 + SHAPE_SAMPLES..].copy_from_slice(&self.creep);
+        out
+    }
+
+    /// The shape from the first [`SHAPE_FIELDS`] floats of `fields`, in the order
+    /// of [`to_fields`](Self::to_fields).
+    pub fn from_fields(fields: &[R]) -> PatchShape<R> {
+        let samples =
+            |from: usize| -> [R; SHAPE_SAMPLES] { std::array::from_fn(|k| fields[from + k]) };
+        PatchShape {
+            paraboloid: fields[0],
+            bound: fields[1],
+            offset: fields[2],
+            length: samples(3),
+            creep: samples(3 + SHAPE_SAMPLES),
+        }
     }
 
     /// Position `t_k` of sample `k` in `[-1, 1]`.
@@ -772,7 +801,7 @@ fn creep_forces_avx512<R: Real, S: StripLaw<R>, const N: usize>(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn integrate(nodes: &[f64], weights: &[f64], f: impl Fn(f64) -> f64) -> f64 {
@@ -1001,8 +1030,8 @@ mod tests {
     }
 
     /// A non-elliptic test shape: longer strips on one side, both bound terms, strips
-    /// with creepages of their own.
-    fn lopsided_shape() -> PatchShape<f64> {
+    /// with creepages of their own (also the GPU parity test's).
+    pub(crate) fn lopsided_shape() -> PatchShape<f64> {
         let mut shape = PatchShape::ellipse();
         shape.paraboloid = 0.2;
         shape.bound = 0.9;

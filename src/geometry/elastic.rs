@@ -569,12 +569,9 @@ pub struct StripCreep {
     pub r0: f64,
 }
 
-/// The patch of a wheel the shaped kernel describes: the one with the most load (`None`
-/// without patches). The model gives a wheel one contact for its creep forces; where a
-/// wheel has several patches (rare on S1002/UIC60 in the hunting band, e.g. tread and
-/// flange root at large lateral shifts), the dominant patch's shape stands for the wheel
-/// and the wheel's whole `mu N` goes into the kernel's [`Patch`](crate::contact::Patch)
-/// (the shape's bound scales with it), as the equivalent ellipse does today.
+/// A wheel's most loaded patch (`None` without patches): the one the strip-wise creep-force
+/// comparisons take. The model itself blends a wheel's patches by load share
+/// ([`ElasticWheel::kernel_patch`]); on S1002/UIC60 in the hunting band a wheel has one.
 pub fn dominant_patch(patches: &[PatchStrips]) -> Option<&PatchStrips> {
     patches
         .iter()

@@ -2,10 +2,9 @@
 //! rigid-contact roll and height and, per wheel, rolling radius, contact angle, lateral arm,
 //! yaw lead, the patch coefficients (`a, b ∝ N^{1/3}`, approach `δ ∝ N^{2/3}`) and Kalker's
 //! coefficients, and the patch's shape for the shaped FASTSIM kernel — from the elastic
-//! contact's loaded patches or from the rigid contact's Hertz ellipse — precomputed in f64 and stored flat (the layout the GPU buffer mirrors),
-//! interpolated bilinearly.
+//! contact's loaded patches or from the rigid contact's Hertz ellipse — precomputed in f64
+//! and stored flat (the layout the GPU buffer mirrors), interpolated bilinearly.
 
-use crate::contact::simplified::SHAPE_SAMPLES;
 use crate::contact::{creep_coefficients, hertz_shape, CreepPatch, Material, PatchShape};
 use crate::error::InputError;
 use crate::geometry::{ContactTables, ElasticWheel, WheelContact};
@@ -16,9 +15,8 @@ use crate::Real;
 pub const WHEEL_FIELDS: usize = SHAPE_BASE + SHAPE_FIELDS;
 /// Index of the shape within a wheel's fields.
 pub const SHAPE_BASE: usize = 10;
-/// Floats of a [`PatchShape`] in an entry: paraboloid, bound, offset, the length samples, the
-/// own-creepage samples.
-pub const SHAPE_FIELDS: usize = 3 + 2 * SHAPE_SAMPLES;
+/// Floats of a [`PatchShape`] in an entry ([`PatchShape::to_fields`]).
+pub use crate::contact::simplified::SHAPE_FIELDS;
 /// Floats per entry: roll, height shift, then both wheels.
 pub const ENTRY_FIELDS: usize = 2 + 2 * WHEEL_FIELDS;
 
@@ -218,12 +216,7 @@ fn elastic_fields(
 fn with_shape(head: [f64; SHAPE_BASE], shape: &PatchShape<f64>) -> [f64; WHEEL_FIELDS] {
     let mut out = [0.0; WHEEL_FIELDS];
     out[..SHAPE_BASE].copy_from_slice(&head);
-    let tail = &mut out[SHAPE_BASE..];
-    tail[0] = shape.paraboloid;
-    tail[1] = shape.bound;
-    tail[2] = shape.offset;
-    tail[3..3 + SHAPE_SAMPLES].copy_from_slice(&shape.length);
-    tail[3 + SHAPE_SAMPLES..].copy_from_slice(&shape.creep);
+    out[SHAPE_BASE..].copy_from_slice(&shape.to_fields());
     out
 }
 
@@ -300,10 +293,6 @@ impl<R: Real> ModelTable<R> {
 impl<R: Real> WheelEntry<R> {
     /// A wheel's entry from its [`WHEEL_FIELDS`] floats.
     fn from_fields(w: &[R]) -> WheelEntry<R> {
-        let shape = &w[SHAPE_BASE..];
-        let samples = |from: usize| -> [R; SHAPE_SAMPLES] {
-            shape[from..from + SHAPE_SAMPLES].try_into().unwrap()
-        };
         WheelEntry {
             rolling_radius: w[0],
             contact_angle: w[1],
@@ -315,13 +304,7 @@ impl<R: Real> WheelEntry<R> {
             c11: w[7],
             c22: w[8],
             c23: w[9],
-            shape: PatchShape {
-                paraboloid: shape[0],
-                bound: shape[1],
-                offset: shape[2],
-                length: samples(3),
-                creep: samples(3 + SHAPE_SAMPLES),
-            },
+            shape: PatchShape::from_fields(&w[SHAPE_BASE..]),
         }
     }
 }

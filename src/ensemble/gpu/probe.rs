@@ -113,11 +113,7 @@ pub fn creep(
             let head = [
                 p.a, p.b, p.mu_n, p.g, p.c11, p.c22, p.c23, c.xi, c.eta, c.phi, 0.0, 0.0,
             ];
-            let shape_fields = [shape.paraboloid, shape.bound, shape.offset];
-            head.into_iter()
-                .chain(shape_fields)
-                .chain(shape.length)
-                .chain(shape.creep)
+            head.into_iter().chain(shape.to_fields())
         })
         .collect();
     let out = run_probe(

@@ -4,7 +4,6 @@
 
 use super::context::{gpu_required, AdapterSelector, GpuContext};
 use super::probe;
-use crate::contact::simplified::SHAPE_SAMPLES;
 use crate::contact::{creep_forces, creep_forces_shaped, Creepage, Patch, PatchShape};
 use crate::model::{Model, N_DOF, N_STATE};
 use crate::simulate::Simulation;
@@ -198,15 +197,7 @@ fn wgsl_record_matches_rust_record_on_every_early_stop_path() {
 #[test]
 fn wgsl_fastsim_matches_rust_kernel_on_creepage_grid() {
     let Some(ctx) = gpu() else { return };
-    let mut lopsided = PatchShape::<f32>::ellipse();
-    lopsided.paraboloid = 0.2;
-    lopsided.bound = 0.9;
-    lopsided.offset = -0.15;
-    for k in 0..SHAPE_SAMPLES {
-        let t = PatchShape::<f64>::sample_position(k) as f32;
-        lopsided.length[k] = 0.3 * t - 0.1 * t * t;
-        lopsided.creep[k] = 2e-4 * (t * t - 0.3);
-    }
+    let lopsided = crate::contact::simplified::tests::lopsided_shape().cast::<f32>();
     let shapes = [PatchShape::ellipse(), lopsided];
     let mut inputs = Vec::new();
     let creeps = [-3e-2f32, -4e-3, -1e-3, -2e-4, 0.0, 1e-4, 6e-4, 2e-3, 1e-2];
