@@ -3,7 +3,7 @@
 //! threads on cases of fixed, equal work (RK4 of a damped oscillator).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use railstab::analysis::{Classification, RunClass};
+use railstab::classify::{Classification, RunClass};
 use railstab::ensemble::{run_batch, Case, CaseGrid, CpuBackend, RunOptions, Simulator, Summary};
 use railstab::track::{CantRule, Turn};
 

@@ -9,8 +9,8 @@
 //! `RAILSTAB_BENCH_SERIES` cases (default 10; 0 skips it), to show what series cost.
 //! Without a GPU adapter it says so and exits.
 
-use railstab::ensemble::gpu::{GpuBackend, GpuOptions};
 use railstab::ensemble::{Backend, Case, CpuBackend, SeriesRequest, Summary};
+use railstab::gpu::{GpuBackend, GpuOptions};
 use railstab::simulate::{Precision, Simulation, StepSize};
 use railstab::track::{CantRule, Turn};
 use railstab::vehicle::Vehicle;

@@ -7,12 +7,12 @@
 //!
 //! `cargo bench --bench orbits`
 
-use railstab::ensemble::gpu::{GpuBackend, GpuOptions};
-use railstab::ensemble::{Backend, CpuBackend, Simulator};
-use railstab::orbits::{
+use railstab::analysis::orbits::{
     cycle_guess, follow_branch, linearize, solve_orbit, BranchOptions, Flow, FlowRun,
     NewtonOptions, Point, VehicleFlow, ORBIT_MAX_DT_S,
 };
+use railstab::ensemble::{Backend, CpuBackend};
+use railstab::gpu::{GpuBackend, GpuOptions};
 use railstab::simulate::{Precision, RunCase, Simulation, StepSize};
 use railstab::track::Track;
 use railstab::vehicle::Vehicle;
@@ -32,7 +32,7 @@ fn flow<'a>(sim: &'a Simulation, backend: &'a dyn Backend) -> VehicleFlow<'a> {
 /// 42 perturbed runs as one batch.
 fn newton_iteration(sim: &Simulation, backend: &dyn Backend, orbit: &Point, fd: f64) -> f64 {
     let flow = flow(sim, backend);
-    let steps = railstab::orbits::steps_for(&flow, orbit.period, orbit.param);
+    let steps = railstab::analysis::orbits::steps_for(&flow, orbit.period, orbit.param);
     let repeat: usize = std::env::var("RAILSTAB_BENCH_REPEAT")
         .ok()
         .and_then(|v| v.parse().ok())

@@ -4,14 +4,15 @@
 //! backend batch run -> per-case summaries -> analyses -> CSV + SVG.
 
 pub mod analysis;
+pub mod classify;
 pub mod cli;
 pub mod contact;
 pub mod ensemble;
 pub mod error;
 pub mod geometry;
+pub mod gpu;
 pub mod integrate;
 pub mod model;
-pub mod orbits;
 pub mod profile;
 pub mod real;
 pub mod report;

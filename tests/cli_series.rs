@@ -99,9 +99,9 @@ fn series_case_beyond_the_grid_is_an_error_naming_it() {
 /// CPU run over 20 m.
 #[test]
 fn gpu_map_writes_the_same_sample_distances_as_the_cpu() {
-    if railstab::ensemble::gpu::list_adapters().is_empty() {
+    if railstab::gpu::list_adapters().is_empty() {
         assert!(
-            !railstab::ensemble::gpu::gpu_required(),
+            !railstab::gpu::gpu_required(),
             "RAILSTAB_REQUIRE_GPU=1 but no GPU adapter"
         );
         eprintln!("skipping: no GPU adapter");

@@ -3,7 +3,7 @@
 
 mod common;
 use common::cone;
-use railstab::analysis::RunClass;
+use railstab::classify::RunClass;
 use railstab::geometry::{ContactPair, TrackLayout};
 use railstab::integrate::{run_adaptive, Control, DopriOptions};
 use railstab::model::stationary::stationary_state;

@@ -4,8 +4,10 @@
 
 mod common;
 use common::{ok, railstab};
+use railstab::analysis::orbits::{
+    cycle_guess, solve_orbit, NewtonOptions, VehicleFlow, ORBIT_MAX_DT_S,
+};
 use railstab::ensemble::CpuBackend;
-use railstab::orbits::{cycle_guess, solve_orbit, NewtonOptions, VehicleFlow, ORBIT_MAX_DT_S};
 use railstab::simulate::{Precision, RunCase, Simulation, StepSize};
 use railstab::track::Track;
 use railstab::vehicle::Vehicle;

@@ -4,7 +4,7 @@
 //! wheelsets run into flange climb, the lowest such speed of the sweep), and the untypical solutions a curved-track study
 //! watches for.
 
-use super::RunClass;
+use crate::classify::RunClass;
 
 /// One swept speed: its class and p-t-p.
 #[derive(Debug, Clone, Copy, PartialEq)]

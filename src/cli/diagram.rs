@@ -4,7 +4,7 @@
 //! computed orbits (stable solid, unstable dashed, folds and Hopf end), v_n, v_c and v_s marked.
 
 use crate::analysis::critical::is_hunting;
-use crate::analysis::RunClass;
+use crate::classify::RunClass;
 use crate::error::InputError;
 use crate::report::orbits::{branch_series, DrawnOrbit};
 use crate::report::{svg, Panel, Series, Style};

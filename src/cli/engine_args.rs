@@ -5,11 +5,11 @@
 //! let it run a command's case grid ([`EngineArgs::prepare`], [`EngineArgs::run_into`]).
 
 use super::setup::SetupArgs;
-use crate::ensemble::gpu::{AdapterSelector, GpuBackend, GpuOptions};
 use crate::ensemble::{run_batch, BatchResults, Case, CaseGrid};
-use crate::ensemble::{Backend, CpuBackend, Fallback, RunOptions, SeriesRequest, Shard, Simulator};
+use crate::ensemble::{Backend, CpuBackend, Fallback, RunOptions, SeriesRequest, Shard};
 use crate::error::InputError;
-use crate::simulate::{Precision, StepRule, StepSize};
+use crate::gpu::{AdapterSelector, GpuBackend, GpuOptions};
+use crate::simulate::{Precision, Simulation, StepRule, StepSize};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
@@ -143,7 +143,7 @@ impl EngineArgs {
         let mut simulation = setup.simulation()?;
         simulation.batch_early_stop = !self.no_early_stop;
         let cases = grid(simulation.step_rule(dt)).cases()?;
-        super::series::check(self, &cases)?;
+        super::series::check(&self.series_request(), &cases)?;
         std::fs::create_dir_all(&self.output).map_err(|e| InputError::io(&self.output, e))?;
         Ok((cases, self.backend(simulation)?))
     }
@@ -159,7 +159,13 @@ impl EngineArgs {
     ) -> anyhow::Result<(BatchResults, PathBuf)> {
         let output = self.output_file(base);
         let results = run_batch(backend, cases, &output, &self.run_options(label))?;
-        super::series::write(self, cases, &results)?;
+        super::series::write(
+            &self.series_request(),
+            self.shard(),
+            &self.output,
+            cases,
+            &results,
+        )?;
         Ok((results, output))
     }
 
@@ -179,25 +185,20 @@ impl EngineArgs {
         SeriesRequest::new(self.series_case.clone(), self.series_spacing)
     }
 
-    /// The backend chosen by `--backend` for `simulator` (see [`BackendArgs::backend`]).
-    pub fn backend<'a, S: Simulator + 'a>(
-        &self,
-        simulator: S,
-    ) -> anyhow::Result<Box<dyn Backend + 'a>> {
-        self.compute.backend(simulator)
+    /// The backend chosen by `--backend` for `simulation` (see [`BackendArgs::backend`]).
+    pub fn backend(&self, simulation: Simulation) -> anyhow::Result<Box<dyn Backend>> {
+        self.compute.backend(simulation)
     }
 }
 
 impl BackendArgs {
-    /// The backend chosen by `--backend` for `simulator`: `cpu` a rayon pool; `gpu` the GPU
-    /// backend on `--adapter` (an error naming the reason when there is none or the
-    /// simulator is not the vehicle model); `auto` the GPU on a hardware adapter, else the
-    /// CPU, saying which on stderr, and the CPU for whatever is left after a device error.
-    pub fn backend<'a, S: Simulator + 'a>(
-        &self,
-        mut simulator: S,
-    ) -> anyhow::Result<Box<dyn Backend + 'a>> {
-        simulator.set_precision(self.precision);
+    /// The backend chosen by `--backend` for the vehicle model `simulation`: `cpu` a rayon
+    /// pool; `gpu` the GPU backend on `--adapter` (an error naming the reason when there is
+    /// none); `auto` the GPU on a hardware adapter, else the CPU, saying which on stderr, and
+    /// the CPU for whatever is left after a device error.
+    pub fn backend(&self, mut simulation: Simulation) -> anyhow::Result<Box<dyn Backend>> {
+        simulation.set_precision(self.precision);
+        let simulator = simulation;
         match self.backend {
             BackendChoice::Cpu => Ok(Box::new(CpuBackend::new(simulator, self.threads))),
             BackendChoice::Gpu => {
@@ -222,15 +223,12 @@ impl BackendArgs {
         }
     }
 
-    /// The GPU backend for `simulator` (`hardware_only`: refuse software adapters).
-    fn gpu_backend<S: Simulator>(
+    /// The GPU backend for `simulation` (`hardware_only`: refuse software adapters).
+    fn gpu_backend(
         &self,
-        simulator: &S,
+        simulation: &Simulation,
         hardware_only: bool,
     ) -> anyhow::Result<GpuBackend> {
-        let simulation = simulator
-            .simulation()
-            .ok_or_else(|| anyhow::anyhow!("the GPU backend runs the vehicle model only"))?;
         let adapter: AdapterSelector = match &self.adapter {
             Some(text) => text.parse().unwrap_or_default(),
             None => AdapterSelector::Best,
@@ -239,7 +237,7 @@ impl BackendArgs {
             adapter,
             ..GpuOptions::default()
         };
-        let context = crate::ensemble::gpu::GpuContext::new(&options.adapter)
+        let context = crate::gpu::GpuContext::new(&options.adapter)
             .map_err(|e| anyhow::anyhow!("{e}; use --backend cpu"))?;
         if hardware_only && context.adapter.info.device_type == wgpu::DeviceType::Cpu {
             anyhow::bail!(
@@ -258,7 +256,7 @@ impl BackendArgs {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ensemble::{Case, Summary};
+
     use clap::Parser;
 
     #[derive(Debug, Parser)]
@@ -272,11 +270,8 @@ mod tests {
             .map(|c| c.engine)
     }
 
-    struct Nothing;
-    impl Simulator for Nothing {
-        fn simulate(&self, _: &Case) -> Summary {
-            Summary::failed("unused")
-        }
+    fn hsfv1() -> Simulation {
+        crate::simulate::fixtures::hsfv1().clone()
     }
 
     #[test]
@@ -307,7 +302,7 @@ mod tests {
             PathBuf::from("out/map.shard-3-of-8.csv")
         );
         assert_eq!(e.run_options("map").shard, e.shard());
-        assert_eq!(e.backend(Nothing).unwrap().name(), "cpu (2 threads)");
+        assert_eq!(e.backend(hsfv1()).unwrap().name(), "cpu (2 threads)");
     }
 
     #[test]
@@ -319,13 +314,17 @@ mod tests {
     }
 
     #[test]
-    fn gpu_is_a_clear_error_and_auto_falls_back_to_cpu() {
+    fn auto_falls_back_to_cpu_without_a_hardware_adapter() {
         let gpu = parse(&["--backend", "gpu", "--adapter", "no such adapter"]).unwrap();
         assert_eq!(gpu.compute.adapter.as_deref(), Some("no such adapter"));
-        let err = gpu.backend(Nothing).err().unwrap().to_string();
-        assert!(err.contains("vehicle model"), "{err}");
-        let auto = parse(&["--threads", "1"]).unwrap();
-        assert_eq!(auto.backend(Nothing).unwrap().name(), "cpu (1 thread)");
+        let auto = parse(&["--threads", "1", "--backend", "auto"]).unwrap();
+        let name = auto.backend(hsfv1()).unwrap().name();
+        if crate::gpu::list_adapters()
+            .iter()
+            .all(|a| a.info.device_type == wgpu::DeviceType::Cpu)
+        {
+            assert_eq!(name, "cpu (1 thread)");
+        }
     }
 
     /// With the vehicle model, an adapter name that matches nothing is a clear error
@@ -333,8 +332,7 @@ mod tests {
     #[test]
     fn gpu_with_unknown_adapter_names_it() {
         let gpu = parse(&["--backend", "gpu", "--adapter", "no such adapter"]).unwrap();
-        let sim = crate::ensemble::gpu::tests::hsfv1().clone();
-        let err = gpu.backend(sim).err().unwrap().to_string();
+        let err = gpu.backend(hsfv1()).err().unwrap().to_string();
         assert!(
             err.contains("no such adapter") || err.contains("no GPU adapter found"),
             "{err}"

@@ -2,7 +2,7 @@
 //! (storage binding and buffer sizes, workgroup grid), and which adapter `--backend auto`
 //! and `--backend gpu` would use.
 
-use crate::ensemble::gpu::{list_adapters, AdapterSelector, AdapterSummary};
+use crate::gpu::{list_adapters, AdapterSelector, AdapterSummary};
 use clap::Args;
 
 #[derive(Debug, Clone, Args)]
@@ -40,7 +40,7 @@ pub fn run(args: &GpuInfoArgs) -> anyhow::Result<()> {
         Some(text) => text.parse().unwrap_or_default(),
         None => AdapterSelector::Best,
     };
-    match crate::ensemble::gpu::context::select(&adapters, &selector) {
+    match crate::gpu::context::select(&adapters, &selector) {
         Ok(i) => {
             let chosen = &adapters[i];
             println!("--backend gpu uses [{i}] {}", chosen.info.name);

@@ -6,7 +6,7 @@
 use super::engine_args::EngineArgs;
 use super::setup::{SetupArgs, TrackArgs};
 use crate::analysis::critical::{critical_speeds, CriticalSpeeds, SweepPoint};
-use crate::analysis::RunClass;
+use crate::classify::RunClass;
 use crate::ensemble::{parse_range, BatchResults, Case, Summary};
 use crate::error::InputError;
 use crate::report::bifurcation::{sweep_panel, Branch, SweepValue};

@@ -18,6 +18,7 @@ pub mod setup;
 pub mod simulate;
 pub mod tables;
 pub mod threshold;
+mod values;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -71,7 +72,7 @@ pub enum Command {
 /// the only thread), parses arguments, dispatches, prints any error and sets the exit code
 /// (1 for bad input or a failed analysis; clap itself uses 2 for usage errors).
 pub fn main() -> ExitCode {
-    crate::ensemble::gpu::headless::quiet_gpu_probe_on_headless_machines();
+    crate::gpu::headless::quiet_gpu_probe_on_headless_machines();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,11 +10,11 @@ use super::linear::jacobian_at;
 use super::setup::{SetupArgs, TrackArgs};
 use crate::analysis::critical::MIN_HUNTING_PTP_M;
 use crate::analysis::linear::{critical_speed, CriticalSpeedOptions};
-use crate::error::InputError;
-use crate::orbits::{
+use crate::analysis::orbits::{
     cycle_guess, follow_branch, Branch, BranchOptions, BranchPoint, NewtonOptions, VehicleFlow,
     ORBIT_MAX_DT_S,
 };
+use crate::error::InputError;
 use crate::report::orbits::{branch_series, DrawnOrbit};
 use crate::report::{svg, Panel};
 use crate::simulate::{Precision, RunCase, Simulation, StepSize, SPEED_RANGE_MPS};

@@ -3,7 +3,7 @@
 
 use super::setup::{SetupArgs, TrackArgs};
 use crate::analysis::critical::{is_hunting, MIN_HUNTING_PTP_M};
-use crate::analysis::RunClass;
+use crate::classify::RunClass;
 use crate::ensemble::{parse_range, Case, Simulator};
 use crate::error::InputError;
 use crate::report::{svg, Panel, Series, Style};

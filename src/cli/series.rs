@@ -2,18 +2,17 @@
 //! `bifurcation`, `threshold`) written as `series/case-N.csv` (SI units) and
 //! `series/case-N.svg` (y_lw against distance).
 
-use super::engine_args::EngineArgs;
 use crate::ensemble::case::format_radius;
-use crate::ensemble::{BatchResults, Case, CaseSeries};
+use crate::ensemble::{BatchResults, Case, CaseSeries, SeriesRequest, Shard};
 use crate::error::InputError;
 use crate::report::{svg, Panel, Series as PlotSeries, Style};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Checks the chosen cases against the grid (an index beyond it is an error) and the
 /// spacing, before anything runs.
-pub fn check(engine: &EngineArgs, cases: &[Case]) -> Result<(), InputError> {
-    engine.series_request().validate()?;
-    match engine.series_case.iter().find(|&&i| i >= cases.len()) {
+pub fn check(request: &SeriesRequest, cases: &[Case]) -> Result<(), InputError> {
+    request.validate()?;
+    match request.cases.iter().find(|&&i| i >= cases.len()) {
         Some(&bad) => Err(InputError::parameter(
             "--series-case",
             bad,
@@ -23,18 +22,24 @@ pub fn check(engine: &EngineArgs, cases: &[Case]) -> Result<(), InputError> {
     }
 }
 
-/// Writes the series of every chosen case this run produced; says on stderr which chosen
-/// cases have none (resumed from the file, or in another shard) and which were decimated
-/// more than asked.
-pub fn write(engine: &EngineArgs, cases: &[Case], results: &BatchResults) -> anyhow::Result<()> {
-    if engine.series_case.is_empty() {
+/// Writes the series of every case `request` chose that this run (shard `shard`) produced
+/// into `output/series/`; says on stderr which chosen cases have none (resumed from the
+/// file, or in another shard) and which were decimated more than asked.
+pub fn write(
+    request: &SeriesRequest,
+    shard: Shard,
+    output: &Path,
+    cases: &[Case],
+    results: &BatchResults,
+) -> anyhow::Result<()> {
+    if request.is_empty() {
         return Ok(());
     }
-    let dir = engine.output.join("series");
+    let dir = output.join("series");
     std::fs::create_dir_all(&dir).map_err(|e| InputError::io(&dir, e))?;
-    for &index in &engine.series_case {
+    for &index in &request.cases {
         let Some(series) = results.get(index).and_then(|s| s.series.as_ref()) else {
-            let why = if engine.shard().contains(index) {
+            let why = if shard.contains(index) {
                 "kept from the earlier run (--resume) or failed"
             } else {
                 "not in this shard"
@@ -54,7 +59,7 @@ pub fn write(engine: &EngineArgs, cases: &[Case], results: &BatchResults) -> any
 
 /// Writes `case-N.csv` and `case-N.svg` into `dir`, returning their paths.
 fn write_case(
-    dir: &std::path::Path,
+    dir: &Path,
     index: usize,
     case: &Case,
     series: &CaseSeries,

@@ -2,7 +2,7 @@
 //! CSV and an SVG with y_lw against distance and the phase plane.
 
 use super::setup::{SetupArgs, TrackArgs};
-use crate::analysis::Classification;
+use crate::classify::Classification;
 use crate::error::InputError;
 use crate::model::{rail_vertical, track_lateral, wheelset, N_DOF, WS_Y, WS_YAW};
 use crate::report::{svg, Panel, Series as PlotSeries, Style};

@@ -93,7 +93,7 @@ fn overview(tables: &ContactTables) -> Vec<Panel> {
     let rows: Vec<_> = (0..tables.grid.y_count)
         .map(|i| (tables.grid.y(i) * 1e3, tables.at(k, i)))
         .collect();
-    let series = |label: &str, f: &dyn Fn(&crate::geometry::tables::TableEntry) -> f64| {
+    let series = |label: &str, f: &dyn Fn(&crate::geometry::TableEntry) -> f64| {
         Series::new(
             label,
             rows.iter().map(|(y, e)| (*y, f(e))).collect(),

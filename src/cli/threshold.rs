@@ -5,7 +5,7 @@
 use super::engine_args::EngineArgs;
 use super::setup::{SetupArgs, TrackArgs};
 use crate::analysis::critical::is_hunting;
-use crate::analysis::RunClass;
+use crate::classify::RunClass;
 use crate::ensemble::{parse_range, Summary};
 use crate::error::InputError;
 use crate::report::{svg, Panel, Series, Style};

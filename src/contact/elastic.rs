@@ -50,7 +50,6 @@ pub const VIRTUAL_PENETRATION: f64 = 0.55;
     Default,
     serde::Serialize,
     serde::Deserialize,
-    clap::ValueEnum,
 )]
 #[serde(rename_all = "kebab-case")]
 pub enum PatchRegion {

@@ -43,7 +43,6 @@ mod strip_kernel;
     Default,
     serde::Serialize,
     serde::Deserialize,
-    clap::ValueEnum,
 )]
 #[serde(rename_all = "lowercase")]
 pub enum ContactModel {
@@ -65,7 +64,6 @@ pub enum ContactModel {
     Default,
     serde::Serialize,
     serde::Deserialize,
-    clap::ValueEnum,
 )]
 #[serde(rename_all = "lowercase")]
 pub enum CreepPatch {

@@ -22,15 +22,6 @@ pub trait Simulator: Sync {
         let _ = series;
         self.simulate(case)
     }
-
-    /// The physics setup behind this simulator, for backends that run the model themselves
-    /// (the GPU backend); `None` for simulators that are not the vehicle model.
-    fn simulation(&self) -> Option<&crate::simulate::Simulation> {
-        None
-    }
-
-    /// Asks for runs in `precision` (simulators with one precision ignore it).
-    fn set_precision(&mut self, _precision: crate::simulate::Precision) {}
 }
 
 /// Receives each finished case: its index in the slice given to [`Backend::run`] and its

@@ -3,7 +3,7 @@
 
 use super::case::Case;
 use crate::error::InputError;
-use crate::simulate::StepRule;
+use crate::integrate::StepRule;
 use crate::track::{CantRule, Turn};
 use std::fmt;
 use std::str::FromStr;

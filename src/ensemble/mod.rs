@@ -11,7 +11,6 @@
 pub mod backend;
 pub mod case;
 pub mod fallback;
-pub mod gpu;
 pub mod grid;
 pub mod merge;
 pub mod output;

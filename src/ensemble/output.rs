@@ -9,7 +9,7 @@
 
 use super::case::{parse_cant_rule, Case, CaseKey, KEY_COLUMNS};
 use super::summary::{Status, Summary};
-use crate::analysis::{RunClass, Unbounded, UnboundedReason};
+use crate::classify::{RunClass, Unbounded, UnboundedReason};
 use crate::error::InputError;
 use std::path::Path;
 

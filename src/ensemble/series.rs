@@ -10,7 +10,6 @@
 //! overflowed; [`CaseSeries::decimated`] says so.
 
 use crate::error::InputError;
-use crate::model::{track_lateral, wheelset, N_DOF, WS_Y, WS_YAW};
 use std::io::Write;
 
 /// Most samples per case unless the request says otherwise (4 km at 0.5 m).
@@ -121,7 +120,7 @@ impl SeriesPlan {
     /// requested spacing in whole steps, or, when that would give more than
     /// `spec.max_samples` samples, the smallest step count that does not.
     pub fn of(spec: &SeriesSpec, step_m: f64, steps: u64) -> SeriesPlan {
-        let requested_every = crate::simulate::whole_steps(spec.spacing_m, step_m);
+        let requested_every = crate::integrate::whole_steps(spec.spacing_m, step_m);
         let cap = spec.max_samples.max(2) as u64;
         let every = if steps / requested_every < cap {
             requested_every
@@ -180,24 +179,7 @@ pub const SERIES_COLUMNS: [&str; 8] = [
     "y_track_tw_m",
 ];
 
-/// State indices of the recorded quantities after the distance, in column order.
-pub const SERIES_STATE_INDICES: [usize; 7] = [
-    wheelset(0) + WS_Y,
-    N_DOF + wheelset(0) + WS_Y,
-    wheelset(0) + WS_YAW,
-    wheelset(1) + WS_Y,
-    wheelset(1) + WS_YAW,
-    track_lateral(0),
-    track_lateral(1),
-];
-
 impl SeriesSample {
-    /// The sample of full state `x` at `distance_m`.
-    pub fn of_state(distance_m: f64, x: &[f64]) -> SeriesSample {
-        let v = SERIES_STATE_INDICES.map(|k| x[k]);
-        SeriesSample::of_values(distance_m, v)
-    }
-
     /// The sample from its recorded quantities in column order (after the distance).
     pub fn of_values(distance_m: f64, v: [f64; 7]) -> SeriesSample {
         SeriesSample {
@@ -303,14 +285,5 @@ mod tests {
         assert_eq!(sub.for_case(1).map(|s| s.spacing_m), Some(0.5));
         assert_eq!(sub.for_case(0), None);
         assert!(SeriesRequest::new(vec![], 0.0).validate().is_err());
-    }
-
-    /// run.wgsl's `record_series` writes these state indices, in this order.
-    #[test]
-    fn recorded_state_indices_are_those_the_shader_writes() {
-        assert_eq!(SERIES_STATE_INDICES, [6, 27, 9, 11, 14, 15, 16]);
-        let shader = include_str!("../../shaders/run.wgsl");
-        assert!(shader
-            .contains("array<f32, 7>((*x)[6], (*x)[27], (*x)[9], (*x)[11], (*x)[14], (*x)[15],"));
     }
 }

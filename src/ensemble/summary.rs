@@ -2,7 +2,7 @@
 //! cant, and optionally the final state (for continuation). Deterministic: no wall time.
 
 use super::series::CaseSeries;
-use crate::analysis::{Classification, RunClass, Unbounded};
+use crate::classify::{Classification, RunClass, Unbounded};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 

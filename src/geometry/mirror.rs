@@ -8,8 +8,8 @@
 //! run the mirror image of the same floating-point operations (negation is exact), so the
 //! two differ only by the grid's own rounding (`y(i)` against `−y(N−1−i)`).
 
+use super::grid::{TableEntry, TableGrid};
 use super::layout::ContactPair;
-use super::tables::{TableEntry, TableGrid};
 
 /// Largest asymmetry of the grid, as a fraction of its steps, still taken as symmetric.
 const GRID_TOLERANCE: f64 = 1e-9;

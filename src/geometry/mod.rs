@@ -18,6 +18,7 @@
 
 pub mod conicity;
 pub mod elastic;
+pub mod grid;
 pub mod layout;
 mod mirror;
 pub mod patch;
@@ -26,6 +27,7 @@ pub mod tables;
 
 pub use conicity::{delta_r_function, equivalent_conicity, ConicityError};
 pub use elastic::{ElasticSettings, ElasticWheel, PatchSummary};
+pub use grid::{TableEntry, TableGrid};
 pub use layout::{ContactPair, RollModel, TrackLayout, WheelSide};
 pub use search::{ContactSolution, SecondContact, WheelContact};
-pub use tables::{ContactTables, TableEntry, TableGrid};
+pub use tables::ContactTables;

@@ -18,10 +18,12 @@ mod dopri5;
 mod error;
 pub mod fixtures;
 mod rk4;
+pub mod step;
 
 pub use dopri5::{run_adaptive, AdaptiveRun, DopriOptions, DopriStats};
 pub use error::IntegrateError;
 pub use rk4::{run_fixed, FixedRun, Rk4};
+pub use step::{whole_steps, StepRule, StepSize, AUTO_STEP_FACTOR, DT_RANGE_S, MAX_AUTO_DT_S};
 
 use crate::Real;
 

@@ -13,6 +13,7 @@
 mod builtin;
 pub mod generate;
 pub mod rail_head;
+mod raw;
 mod read;
 pub mod russian;
 pub mod s1002;
@@ -25,8 +26,9 @@ pub mod uic60;
 pub mod validate;
 
 pub use builtin::{builtin, builtin_names, resolve};
+pub use raw::RawPoint;
 pub(crate) use read::decode_utf8;
-pub use read::{parse_str, read_file, Format, RawPoint};
+pub use read::{parse_str, read_file, Format};
 pub use smooth::{smooth, smoothed_profile};
 pub use spline::{Spline, SplinePoint};
 

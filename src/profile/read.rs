@@ -1,7 +1,6 @@
-//! Reading profile files: the format dispatch on the file extension, the text decoding and
-//! the number parsing shared by the format readers (`text`, `simpack`). Every reader turns
-//! its file into [`RawPoint`]s in metres and in this crate's conventions; `validate` then
-//! makes the [`Profile`].
+//! Reading profile files: the format dispatch on the file extension and the text decoding.
+//! Every reader (`text`, `simpack`) turns its file into [`RawPoint`](super::RawPoint)s in metres and in this
+//! crate's conventions; `validate` then makes the [`Profile`].
 
 use super::{simpack, text, validate, Profile, ProfileKind};
 use crate::InputError;
@@ -37,15 +36,6 @@ impl Format {
             )),
         }
     }
-}
-
-/// One profile point as read, before validation: `line` is the 1-based line in the file,
-/// `y` and `z` are in metres and in this crate's conventions.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RawPoint {
-    pub line: usize,
-    pub y: f64,
-    pub z: f64,
 }
 
 /// Reads and validates the profile file at `path`; the format follows the extension.
@@ -96,33 +86,4 @@ pub(crate) fn decode_utf8(source: &str, bytes: Vec<u8>) -> Result<String, InputE
             "not UTF-8 text",
         )
     })
-}
-
-/// Parses one number of field `field` at `source:line`: errors for text that is not a
-/// number and for NaN or infinite values.
-pub(crate) fn parse_number(
-    source: &str,
-    line: usize,
-    field: &str,
-    token: &str,
-) -> Result<f64, InputError> {
-    let token = token.trim();
-    let value: f64 = token
-        .parse()
-        .map_err(|_| InputError::field(source, line, field, quoted(token), "not a number"))?;
-    if !value.is_finite() {
-        return Err(InputError::field(
-            source,
-            line,
-            field,
-            token,
-            "not a finite number",
-        ));
-    }
-    Ok(value)
-}
-
-/// A token as shown in messages: quoted, so an empty or blank token is visible.
-pub(crate) fn quoted(token: &str) -> String {
-    format!("'{token}'")
 }

@@ -17,7 +17,7 @@
 //! A non-zero `rotate` is rejected (its sign convention is not documented publicly);
 //! `approx.smooth` is ignored (use [`super::smooth`]).
 
-use super::read::{parse_number, quoted, RawPoint};
+use super::raw::{parse_number, quoted, RawPoint};
 use super::ProfileKind;
 use crate::InputError;
 use std::path::Path;

@@ -2,7 +2,7 @@
 //! `.dat` of the UIC 519 / EN 15302 reference profiles. Both are in mm and already in this
 //! crate's conventions (y towards the field side, z up).
 
-use super::read::{parse_number, quoted, RawPoint};
+use super::raw::{parse_number, quoted, RawPoint};
 use crate::InputError;
 
 const MM: f64 = 1e-3;

@@ -9,7 +9,7 @@
 //! over [`MAX_EXTENT`] (1 m) means "these look like mm read as metres". Both limits are far
 //! outside any usable profile and far inside the wrong-unit range.
 
-use super::read::RawPoint;
+use super::raw::RawPoint;
 use super::{Profile, ProfileKind};
 use crate::InputError;
 

@@ -4,6 +4,7 @@
 
 use super::*;
 use crate::ensemble::{CaseSeries, SeriesPlan, SeriesSample, SeriesSpec, Summary};
+use crate::model::N_DOF;
 
 /// The batch engine's view of a run: a [`crate::ensemble::Case`] in, its summary out.
 impl crate::ensemble::Simulator for Simulation {
@@ -25,12 +26,11 @@ impl crate::ensemble::Simulator for Simulation {
             Err(err) => Summary::failed(err.to_string()),
         }
     }
+}
 
-    fn simulation(&self) -> Option<&Simulation> {
-        Some(self)
-    }
-
-    fn set_precision(&mut self, precision: Precision) {
+impl Simulation {
+    /// Asks for batch runs in `precision` (f64 the reference, f32 the GPU's twin).
+    pub fn set_precision(&mut self, precision: Precision) {
         self.batch_precision = precision;
     }
 }
@@ -132,8 +132,40 @@ fn case_series(plan: &SeriesPlan, series: &Series) -> CaseSeries {
             .distance_m
             .iter()
             .zip(&series.states)
-            .map(|(&d, x)| SeriesSample::of_state(d, x))
+            .map(|(&d, x)| series_sample(d, x))
             .collect(),
         ..plan.series()
+    }
+}
+
+/// State indices of the quantities a series records after the distance, in the column order
+/// of [`SeriesSample`]: the leading wheelset's y, dy/dt and yaw, the trailing wheelset's y
+/// and yaw, and the two track masses' lateral displacements.
+pub const SERIES_STATE_INDICES: [usize; 7] = [
+    wheelset(0) + WS_Y,
+    N_DOF + wheelset(0) + WS_Y,
+    wheelset(0) + WS_YAW,
+    wheelset(1) + WS_Y,
+    wheelset(1) + WS_YAW,
+    track_lateral(0),
+    track_lateral(1),
+];
+
+/// The series sample of full state `x` at `distance_m`.
+pub fn series_sample(distance_m: f64, x: &[f64]) -> SeriesSample {
+    SeriesSample::of_values(distance_m, SERIES_STATE_INDICES.map(|k| x[k]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// run.wgsl's `record_series` writes these state indices, in this order.
+    #[test]
+    fn recorded_state_indices_are_those_the_shader_writes() {
+        assert_eq!(SERIES_STATE_INDICES, [6, 27, 9, 11, 14, 15, 16]);
+        let shader = include_str!("../../shaders/run.wgsl");
+        assert!(shader
+            .contains("array<f32, 7>((*x)[6], (*x)[27], (*x)[9], (*x)[11], (*x)[14], (*x)[15],"));
     }
 }

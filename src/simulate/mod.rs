@@ -4,7 +4,7 @@
 //! when the motion becomes unbounded or has settled (at rest or on a steady cycle), the online
 //! peak record and its classification, and an optional decimated time series.
 
-use crate::analysis::{
+use crate::classify::{
     classify_run, drop_early_tail, Classification, PeakTracker, SettleCriterion, SettleDetector,
     Tolerances, UnboundedReason,
 };
@@ -21,15 +21,19 @@ use crate::vehicle::Vehicle;
 use crate::Real;
 
 mod batch;
+#[cfg(test)]
+pub(crate) mod fixtures;
 mod ramp;
 mod step;
 
-pub use batch::Prepared;
+pub use crate::integrate::{
+    whole_steps, StepRule, StepSize, AUTO_STEP_FACTOR, DT_RANGE_S, MAX_AUTO_DT_S,
+};
+pub use batch::{series_sample, Prepared, SERIES_STATE_INDICES};
 pub use ramp::{ramp_critical_speed, RampCase, RampPoint, RAMP_WINDOW_M};
-pub use step::{StepRule, StepSize, AUTO_STEP_FACTOR, DT_RANGE_S, MAX_AUTO_DT_S};
 
 /// Float type a run integrates in (`--precision f64|f32`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Precision {
     /// f64: the physics reference.
     #[default]
@@ -334,11 +338,6 @@ pub fn steps_to_cover(distance_m: f64, step_m: f64) -> u64 {
     } else {
         exact.ceil() as u64
     }
-}
-
-/// A spacing along the track as a whole number of steps of `step_m` metres (at least one).
-pub fn whole_steps(spacing_m: f64, step_m: f64) -> u64 {
-    ((spacing_m / step_m).round() as u64).max(1)
 }
 
 /// Contact angle beyond which a wheel counts as flanging for Nadal's criterion [rad].

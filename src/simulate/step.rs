@@ -8,95 +8,20 @@
 //! `K = max(2 f22 / m_rel, 2 f11 / m_ws, 2 f11 e0^2 / I_ws,z)`, `m_rel` the reduced mass of
 //! wheelset and track mass. Explicit RK4 must resolve it: `dt <= AUTO_STEP_FACTOR / lambda`.
 //! At high speed the limit is the rail mass on its Hertz spring (~430 Hz), which the cap
-//! [`MAX_AUTO_DT_S`] keeps at `omega dt ~ 1.35`.
+//! [`MAX_AUTO_DT_S`](crate::integrate::MAX_AUTO_DT_S) keeps at `omega dt ~ 1.35`.
 //!
 //! # Where the numbers come from (HSFV1, S1002/UIC60, straight, y0 = 4.5 mm, 1000 m)
 //! `K` = 6.5e4 m/s^2 (lateral mode; `m_rel` = 336 kg). Runs at fixed steps, compared with
 //! half the step, keep every metric within 1.3 % up to `lambda dt` = 2.3 (7 m/s at 2.5e-4 s,
 //! 10 m/s at 3.5e-4 s) and within 0.5 % at 3.3 (5 m/s at 2.5e-4 s), but lose the 1 mm
 //! p-t-p cycle at 3.3-5.5 (10 m/s at 5e-4 s, 5 m/s at 3.5e-4 s, 3 m/s at 2.5e-4 s): RK4's
-//! real-axis stability limit is 2.79. [`AUTO_STEP_FACTOR`] = 2 keeps a margin of 1.6 on the
+//! real-axis stability limit is 2.79. [`AUTO_STEP_FACTOR`](crate::integrate::AUTO_STEP_FACTOR) = 2 keeps a margin of 1.6 on the
 //! first loss: 1.5e-4 s at 5 m/s, 3.1e-4 s at 10 m/s, the cap from 16.4 m/s. From 15 to
 //! 70 m/s and in R 300-1200 m curves 5e-4 s and 7e-4 s agree with 2.5e-4 s within 0.1 % on
 //! every metric.
 
 use super::Simulation;
-use crate::error::InputError;
-use std::fmt;
-use std::str::FromStr;
-
-/// Largest step the automatic rule takes [s].
-pub const MAX_AUTO_DT_S: f64 = 5e-4;
-
-/// `lambda(V) dt` of the fastest creep-damped mode under the automatic rule.
-pub const AUTO_STEP_FACTOR: f64 = 2.0;
-
-/// Range of steps a user may give [s].
-pub const DT_RANGE_S: (f64, f64) = (1e-6, 2e-3);
-
-/// The step as the user asks for it.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub enum StepSize {
-    /// Chosen per speed by [`Simulation::step_rule`].
-    #[default]
-    Auto,
-    /// The same step at every speed [s].
-    Fixed(f64),
-}
-
-impl FromStr for StepSize {
-    type Err = InputError;
-    fn from_str(text: &str) -> Result<Self, InputError> {
-        let text = text.trim();
-        if text.eq_ignore_ascii_case("auto") {
-            return Ok(StepSize::Auto);
-        }
-        let dt: f64 = text
-            .parse()
-            .map_err(|_| InputError::parameter("dt", text, "expected `auto` or seconds"))?;
-        let (lo, hi) = DT_RANGE_S;
-        if !(lo..=hi).contains(&dt) {
-            return Err(InputError::parameter(
-                "dt",
-                text,
-                format!("expected a step in [{lo}, {hi}] s"),
-            ));
-        }
-        Ok(StepSize::Fixed(dt))
-    }
-}
-
-impl fmt::Display for StepSize {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            StepSize::Auto => f.write_str("auto"),
-            StepSize::Fixed(dt) => write!(f, "{dt}"),
-        }
-    }
-}
-
-/// The step as a function of speed, resolved for one vehicle on one pair.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum StepRule {
-    /// `min(MAX_AUTO_DT_S, AUTO_STEP_FACTOR V / creep_rate)`; `creep_rate` is `K` [m/s^2].
-    Auto {
-        creep_rate: f64,
-    },
-    Fixed(f64),
-}
-
-impl StepRule {
-    /// The step at speed `v_mps` [s].
-    pub fn dt_at(&self, v_mps: f64) -> f64 {
-        match *self {
-            StepRule::Fixed(dt) => dt,
-            StepRule::Auto { creep_rate } => {
-                let (lo, _) = DT_RANGE_S;
-                (AUTO_STEP_FACTOR * v_mps.abs() / creep_rate).clamp(lo, MAX_AUTO_DT_S)
-            }
-        }
-    }
-}
+use crate::integrate::{StepRule, StepSize};
 
 impl Simulation {
     /// The step rule of `step` for this vehicle and pair.
@@ -132,35 +57,5 @@ impl Simulation {
             2.0 * f11 * e0 * e0 / v.wheelset.yaw_inertia_kg_m2,
         ];
         rates.into_iter().fold(0.0, f64::max)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn parses_auto_and_seconds_and_rejects_the_rest() {
-        assert_eq!("auto".parse::<StepSize>().unwrap(), StepSize::Auto);
-        assert_eq!(" AUTO ".parse::<StepSize>().unwrap(), StepSize::Auto);
-        assert_eq!(
-            "2.5e-4".parse::<StepSize>().unwrap(),
-            StepSize::Fixed(2.5e-4)
-        );
-        for bad in ["", "fast", "0", "-1e-4", "0.01", "nan"] {
-            let err = bad.parse::<StepSize>().unwrap_err().to_string();
-            assert!(err.contains("dt"), "{bad}: {err}");
-        }
-        assert_eq!(StepSize::Fixed(2.5e-4).to_string(), "0.00025");
-    }
-
-    #[test]
-    fn auto_rule_grows_with_speed_up_to_the_cap() {
-        let rule = StepRule::Auto { creep_rate: 6.5e4 };
-        assert!((rule.dt_at(5.0) - AUTO_STEP_FACTOR * 5.0 / 6.5e4).abs() < 1e-15);
-        assert!(rule.dt_at(5.0) < rule.dt_at(10.0));
-        assert_eq!(rule.dt_at(40.0), MAX_AUTO_DT_S);
-        assert_eq!(rule.dt_at(0.0), DT_RANGE_S.0);
-        assert_eq!(StepRule::Fixed(1e-4).dt_at(70.0), 1e-4);
     }
 }

@@ -2,7 +2,7 @@
 //! built to trip each), the settle plan, and the batch engine's choice of precision.
 
 use super::*;
-use crate::ensemble::gpu::tests::hsfv1;
+use crate::simulate::fixtures::hsfv1;
 
 fn straight_case() -> RunCase {
     RunCase {

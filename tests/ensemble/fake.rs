@@ -1,7 +1,7 @@
 //! A fake simulator for engine tests: a deterministic, sleep-free formula of the case that
 //! gives stationary, periodic and unbounded runs, and panics for one chosen case.
 
-use railstab::analysis::{Classification, RunClass, Unbounded, UnboundedReason};
+use railstab::classify::{Classification, RunClass, Unbounded, UnboundedReason};
 use railstab::ensemble::{Case, CaseGrid, Summary};
 use railstab::track::{CantRule, Turn};
 

@@ -2,7 +2,7 @@
 
 use super::fake::{small_grid, FakeSimulator, PANIC_SPEED_MPS, UNBOUNDED_ABOVE_MPS};
 use super::{options, read, run_cpu, Interrupted, SequentialBackend};
-use railstab::analysis::RunClass;
+use railstab::classify::RunClass;
 use railstab::ensemble::{run_batch, run_in_memory, CpuBackend, Shard, Status, COLUMNS};
 
 #[test]

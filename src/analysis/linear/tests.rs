@@ -265,7 +265,7 @@ fn simulated_growth_rate(params: WheelsetParams, v: f64, duration_s: f64, settle
         |n, t, x: &[f64]| {
             last3 = [last3[1], last3[2], (t, x[0])];
             if n >= 2 && t > settle_s && last3[1].1 > last3[0].1 && last3[1].1 >= last3[2].1 {
-                peaks.push(crate::analysis::parabola_vertex(
+                peaks.push(crate::classify::parabola_vertex(
                     last3[0], last3[1], last3[2],
                 ));
             }

@@ -2,10 +2,11 @@
 //! 42 perturbed ones (f32 on the device), against the same batch on the CPU f32 twin and
 //! the f64 reference.
 
-use super::{gpu, hsfv1};
-use crate::ensemble::gpu::{GpuBackend, GpuOptions};
-use crate::ensemble::{Backend, Case, CpuBackend, Simulator};
-use crate::orbits::{linearize, Flow, FlowRun, NewtonOptions, Point, VehicleFlow};
+use super::{linearize, Flow, FlowRun, NewtonOptions, Point, VehicleFlow};
+use crate::ensemble::{Backend, Case, CpuBackend};
+use crate::gpu::tests::gpu;
+use crate::gpu::{GpuBackend, GpuOptions};
+use crate::simulate::fixtures::hsfv1;
 use crate::simulate::{Precision, StepSize};
 use crate::track::Track;
 

@@ -4,7 +4,7 @@
 //! do not, and a cycle that jumps is classified on its new cycle.
 
 use super::*;
-use crate::analysis::{classify_run, Classification, PeakTracker, RunClass, Tolerances};
+use crate::classify::{classify_run, Classification, PeakTracker, RunClass, Tolerances};
 use std::f64::consts::PI;
 
 /// The sample spacing of a run [m].
@@ -184,7 +184,7 @@ fn steady_cycle_stops_after_five_windows_of_one_envelope_and_is_classified_perio
         let s = i as f64 * DS_M;
         whole_run.push(s, y(s));
     }
-    let full = crate::analysis::classify(&whole_run, &Tolerances::default(), 20.0);
+    let full = crate::classify::classify(&whole_run, &Tolerances::default(), 20.0);
     assert_eq!(full.class, RunClass::Periodic);
     for (early, whole) in [
         (c.y_max_m, full.y_max_m),

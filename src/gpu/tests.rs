@@ -8,7 +8,6 @@ use crate::contact::{creep_forces, creep_forces_shaped, Creepage, Patch, PatchSh
 use crate::model::{Model, N_DOF, N_STATE};
 use crate::simulate::Simulation;
 use crate::track::TrackCase;
-use crate::vehicle::Vehicle;
 use std::sync::OnceLock;
 
 /// The shared GPU context, or `None` (skip) when there is no adapter and none is required.
@@ -28,10 +27,7 @@ pub(crate) fn gpu() -> Option<&'static GpuContext> {
     .as_ref()
 }
 
-pub(crate) fn hsfv1() -> &'static Simulation {
-    static SIM: OnceLock<Simulation> = OnceLock::new();
-    SIM.get_or_init(|| Simulation::from_profiles(Vehicle::hsfv1(), "s1002", "uic60").unwrap())
-}
+pub(crate) use crate::simulate::fixtures::hsfv1;
 
 /// A deterministic pseudo-random number in [-1, 1) (xorshift64*).
 struct Noise(u64);
@@ -117,7 +113,7 @@ fn wgsl_rhs_matches_rust_f32_rhs_on_random_states() {
 #[test]
 fn wgsl_record_matches_rust_record_on_every_early_stop_path() {
     use super::peaks::GpuSettleCriterion;
-    use crate::analysis::{classify_run, PeakTracker, SettleCriterion, SettleDetector, Tolerances};
+    use crate::classify::{classify_run, PeakTracker, SettleCriterion, SettleDetector, Tolerances};
     use std::f64::consts::PI;
     let Some(ctx) = gpu() else { return };
     let wave = |s: f64, l: f64| (2.0 * PI * s / l).sin();
@@ -146,7 +142,7 @@ fn wgsl_record_matches_rust_record_on_every_early_stop_path() {
     ];
     let (spacing, length, planned) = (0.05f32, 2000.0f32, 1200.0f32);
     let criterion = SettleCriterion::for_spacing(spacing as f64);
-    let min_swing = crate::analysis::DEFAULT_MIN_SWING_M as f32;
+    let min_swing = crate::classify::DEFAULT_MIN_SWING_M as f32;
     for (name, y) in &signals {
         let samples: Vec<(f32, f32)> = (0..=(length / spacing).round() as u32)
             .map(|i| {
@@ -292,7 +288,7 @@ fn wgsl_fastsim_matches_rust_kernel_on_creepage_grid() {
 mod batch {
     use super::super::{GpuBackend, GpuOptions};
     use super::{gpu, hsfv1};
-    use crate::analysis::RunClass;
+    use crate::classify::RunClass;
     use crate::ensemble::{Backend, Case, Summary};
     use crate::model::{wheelset, N_DOF, WS_Y};
     use crate::simulate::{Precision, StepSize};
@@ -491,12 +487,12 @@ mod batch {
 mod early_exit_and_fallback {
     use super::batch::{impact, run, settling};
     use super::{gpu, hsfv1};
-    use crate::analysis::RunClass;
-    use crate::ensemble::gpu::{GpuBackend, GpuOptions};
+    use crate::classify::RunClass;
     use crate::ensemble::{
         Backend, Case, CpuBackend, DeviceBackend, DeviceFailure, Fallback, OnDone, SeriesRequest,
         Status,
     };
+    use crate::gpu::{GpuBackend, GpuOptions};
     use std::cell::RefCell;
 
     #[test]
@@ -612,10 +608,10 @@ mod early_exit_and_fallback {
 mod series {
     use super::batch::{impact, mixed_batch};
     use super::{gpu, hsfv1};
-    use crate::ensemble::gpu::{GpuBackend, GpuOptions};
     use crate::ensemble::{
         Backend, Case, CaseSeries, CpuBackend, OnDone, SeriesRequest, SeriesSpec, Summary,
     };
+    use crate::gpu::{GpuBackend, GpuOptions};
     use crate::simulate::Precision;
 
     fn run(backend: &dyn Backend, cases: &[Case], series: &SeriesRequest) -> Vec<Summary> {
@@ -805,4 +801,3 @@ mod series {
 }
 
 mod extremes;
-mod orbits;

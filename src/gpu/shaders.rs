@@ -18,38 +18,38 @@ pub struct Stage {
 pub const STAGES: [Stage; 7] = [
     Stage {
         name: "fastsim.wgsl",
-        source: include_str!("../../../shaders/fastsim.wgsl"),
+        source: include_str!("../../shaders/fastsim.wgsl"),
     },
     Stage {
         name: "table.wgsl",
-        source: include_str!("../../../shaders/table.wgsl"),
+        source: include_str!("../../shaders/table.wgsl"),
     },
     Stage {
         name: "hertz.wgsl",
-        source: include_str!("../../../shaders/hertz.wgsl"),
+        source: include_str!("../../shaders/hertz.wgsl"),
     },
     Stage {
         name: "model.wgsl",
-        source: include_str!("../../../shaders/model.wgsl"),
+        source: include_str!("../../shaders/model.wgsl"),
     },
     Stage {
         name: "rk4.wgsl",
-        source: include_str!("../../../shaders/rk4.wgsl"),
+        source: include_str!("../../shaders/rk4.wgsl"),
     },
     Stage {
         name: "peaks.wgsl",
-        source: include_str!("../../../shaders/peaks.wgsl"),
+        source: include_str!("../../shaders/peaks.wgsl"),
     },
     Stage {
         name: "run.wgsl",
-        source: include_str!("../../../shaders/run.wgsl"),
+        source: include_str!("../../shaders/run.wgsl"),
     },
 ];
 
 /// The test entry points (`probe_rhs`, `probe_creep`).
 pub const PROBE: Stage = Stage {
     name: "probe.wgsl",
-    source: include_str!("../../../shaders/probe.wgsl"),
+    source: include_str!("../../shaders/probe.wgsl"),
 };
 
 /// The first `count` stages concatenated (each prefix is a valid module).

@@ -4,7 +4,7 @@
 //! [`PeakTracker<f32>`] and [`SettleDetector<f32>`] (which the CPU classifies exactly as it
 //! classifies its own runs).
 
-use crate::analysis::{
+use crate::classify::{
     PeakRing, PeakTracker, SettleCriterion, SettleDetector, Unbounded, UnboundedReason,
     PEAK_CAPACITY,
 };

@@ -7,9 +7,9 @@
 
 use super::batch::{case, impact};
 use super::{gpu, hsfv1};
-use crate::analysis::RunClass;
-use crate::ensemble::gpu::{GpuBackend, GpuOptions};
-use crate::ensemble::{Backend, Case, CpuBackend, SeriesRequest, Simulator, Summary};
+use crate::classify::RunClass;
+use crate::ensemble::{Backend, Case, CpuBackend, SeriesRequest, Summary};
+use crate::gpu::{GpuBackend, GpuOptions};
 use crate::model::{wheelset, WS_Y};
 use crate::simulate::{Precision, SAMPLE_SPACING_M};
 

@@ -78,7 +78,7 @@ impl GpuState {
 
 /// Mirror of WGSL `SeriesSample` (run.wgsl): one sample of a case's decimated series, the
 /// step it was taken at and the quantities of
-/// [`SERIES_STATE_INDICES`](crate::ensemble::series::SERIES_STATE_INDICES), in order.
+/// [`SERIES_STATE_INDICES`](crate::simulate::SERIES_STATE_INDICES), in order.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct GpuSeriesSample {

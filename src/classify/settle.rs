@@ -62,7 +62,8 @@
 //! range per 100 m for 500 m. The check: the default map with and without this stop gives
 //! 792 of 792 statuses equal and every metric within 1 % or 0.05 mm (README, Validation).
 
-use super::{PeakRing, PeakTracker, Tolerances, PEAK_CAPACITY};
+use super::peaks::{PeakRing, PeakTracker, PEAK_CAPACITY};
+use super::tolerances::Tolerances;
 use crate::real::Real;
 
 /// Window length [m]: several hunting wavelengths (5-20 m).

@@ -12,7 +12,7 @@
 //! Only peaks at or after `tail_start_m` are recorded; the last [`PEAK_CAPACITY`] maxima and
 //! minima are kept in ring buffers with their distances. Peaks alternate by construction.
 
-use super::classify::{Unbounded, UnboundedReason};
+use super::kinds::{Unbounded, UnboundedReason};
 use crate::real::Real;
 
 /// How many of the most recent maxima (and, separately, minima) are kept.

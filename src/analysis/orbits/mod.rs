@@ -69,4 +69,6 @@ pub enum OrbitError {
 }
 
 #[cfg(test)]
+mod gpu_tests;
+#[cfg(test)]
 mod tests;

@@ -13,7 +13,7 @@ use super::context::{AdapterSelector, GpuContext, GpuError};
 use super::peaks::GpuTracker;
 use super::run::{GpuCase, GpuSeriesSample, GpuState, RunPipeline, WORKGROUP_SIZE};
 use super::table::GpuTable;
-use crate::analysis::{classify_run, Tolerances, DEFAULT_MIN_SWING_M};
+use crate::classify::{classify_run, Tolerances, DEFAULT_MIN_SWING_M};
 use crate::ensemble::{
     Backend, Case, CaseSeries, DeviceBackend, DeviceFailure, OnDone, SeriesPlan, SeriesRequest,
     SeriesSample, SeriesSpec, Summary,
