@@ -34,7 +34,12 @@ fn dominant_dof(j: &DMatrix<f64>, lambda: Complex<f64>) -> &'static str {
     let n = j.nrows();
     let shift = lambda * Complex::new(1.0 + 1e-7, 1e-7);
     let a = DMatrix::<Complex<f64>>::from_fn(n, n, |r, c| {
-        Complex::new(j[(r, c)], 0.0) - if r == c { shift } else { Complex::new(0.0, 0.0) }
+        Complex::new(j[(r, c)], 0.0)
+            - if r == c {
+                shift
+            } else {
+                Complex::new(0.0, 0.0)
+            }
     });
     let lu = a.lu();
     let mut v = DVector::<Complex<f64>>::from_element(n, Complex::new(1.0, 0.0));
@@ -79,7 +84,7 @@ fn main() {
             at_largest: false,
         },
         Scenario {
-            name: "hunting, largest |y|",
+            name: "hunting, largest y_lw",
             track: Track::straight(),
             v: 65.0,
             y0: 0.0045,
@@ -162,7 +167,11 @@ fn main() {
             .collect();
         limits.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
         let (limit, lambda, dof) = limits[0];
-        let kind = |d: &str| d.trim_end_matches("_left").trim_end_matches("_right").to_string();
+        let kind = |d: &str| {
+            d.trim_end_matches("_left")
+                .trim_end_matches("_right")
+                .to_string()
+        };
         let mut seen = vec![kind(dof).replace("trail", "lead")];
         let mut next = Vec::new();
         for &(l, _, d) in &limits[1..] {
