@@ -100,7 +100,7 @@ fn simulate_rejects_bad_input() {
 }
 
 #[test]
-fn linear_writes_growth_rates_and_finds_a_critical_speed() {
+fn linear_writes_its_table_and_prints_a_critical_speed() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("linear.csv");
     let out = ok(&[
@@ -119,16 +119,8 @@ fn linear_writes_growth_rates_and_finds_a_critical_speed() {
         text.lines().next().unwrap(),
         "v_mps,growth_rate_1ps,frequency_hz,damping_ratio"
     );
-    let growth: Vec<f64> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
-        .collect();
-    assert_eq!(growth.len(), 5);
-    assert!(
-        growth[0] < 0.0 && growth[4] > 0.0,
-        "stable at 30 m/s, unstable at 70 m/s: {growth:?}"
-    );
+    // One row per speed; the growth rates themselves: tests/analyses.rs.
+    assert_eq!(text.lines().count(), 6, "{text}");
 }
 
 #[test]
@@ -283,56 +275,27 @@ fn ramp_and_continuation_report_a_critical_speed_line() {
 }
 
 #[test]
-fn simulate_contact_option_chooses_the_tables() {
-    // At 10 m/s the rigid tables' centre jump keeps a 1 mm cycle; with the elastic ones the
-    // motion decays (still a few µm in the tail of 300 m).
-    let ptp = |contact: &str| -> f64 {
-        let out = ok(&[
-            "simulate",
-            "--v",
-            "10",
-            "--distance",
-            "300",
-            "--contact",
-            contact,
-            "--json",
-        ]);
-        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        json["ptp_m"].as_f64().unwrap()
-    };
-    let (rigid, elastic) = (ptp("rigid"), ptp("elastic"));
-    assert!(rigid > 5e-4, "rigid p-t-p {rigid}");
-    assert!(
-        elastic < 0.1 * rigid,
-        "elastic p-t-p {elastic}, rigid {rigid}"
-    );
+fn simulate_contact_option_is_accepted() {
+    // The option's physics (rigid vs elastic tables): tests/analyses.rs.
+    let out = ok(&[
+        "simulate",
+        "--v",
+        "10",
+        "--distance",
+        "20",
+        "--contact",
+        "rigid",
+        "--json",
+    ]);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(json["ptp_m"].as_f64().is_some(), "{json}");
+    let bad = railstab(&["simulate", "--contact", "soft"]);
+    assert_eq!(bad.status.code(), Some(2));
 }
 
 #[test]
-fn creep_patch_option_chooses_the_creep_description() {
-    // The linear critical speed on straight track: the shaped kernel on the elastic patches
-    // (the default), the equivalent ellipse alone, and the shaped kernel on Kik and
-    // Piotrowski's patches (README, validation table).
-    let dir = tempfile::tempdir().unwrap();
-    let v_c = |options: &[&str]| -> f64 {
-        let csv = dir.path().join(format!("linear-{}.csv", options.join("-")));
-        let mut args = vec!["linear", "--v", "44:64:1", "-o", csv.to_str().unwrap()];
-        args.extend_from_slice(options);
-        let out = ok(&args);
-        let text = String::from_utf8_lossy(&out.stdout).to_string()
-            + &String::from_utf8_lossy(&out.stderr);
-        let after = text.split("v_c = ").nth(1).expect("a v_c line");
-        after.split_whitespace().next().unwrap().parse().unwrap()
-    };
-    let shaped = v_c(&["--creep-patch", "shaped"]);
-    let ellipse = v_c(&["--creep-patch", "ellipse"]);
-    let kik_piotrowski = v_c(&["--patch-region", "kik-piotrowski"]);
-    assert!((shaped - 58.59).abs() < 0.05, "shaped v_c {shaped}");
-    assert!((ellipse - 58.19).abs() < 0.05, "ellipse v_c {ellipse}");
-    assert!(
-        (kik_piotrowski - 51.15).abs() < 0.05,
-        "Kik-Piotrowski v_c {kik_piotrowski}"
-    );
+fn creep_patch_options_are_checked() {
+    // The critical speeds of each creep description: tests/analyses.rs.
     for (option, value) in [("--creep-patch", "round"), ("--patch-region", "square")] {
         let bad = railstab(&["linear", option, value]);
         assert_eq!(bad.status.code(), Some(2));

@@ -10,9 +10,10 @@
 //! above, because between the fold and a higher speed the cycle's basin need not contain
 //! that one y0.
 
-use railstab::analysis::critical::{critical_speeds, is_hunting, SweepPoint, MIN_HUNTING_PTP_M};
+use railstab::analysis::critical::{critical_speeds, is_hunting, SweepPoint};
+use railstab::analysis::descent::{continuation, ramp, ContinuationConfig, Descent, RampConfig};
 use railstab::ensemble::{Case, Simulator};
-use railstab::simulate::{ramp_critical_speed, RampCase, Simulation, StepSize};
+use railstab::simulate::{Simulation, StepSize};
 use railstab::track::{CantRule, Track, Turn};
 use railstab::vehicle::Vehicle;
 use rayon::prelude::*;
@@ -84,34 +85,28 @@ fn sweep_ramp_and_continuation_agree_on_v_n() {
             "{v_sweep} m/s from y0 {y0}: full run {s:?}"
         );
     }
-    let ramp = sim
-        .ramp(&RampCase {
-            track: Track::straight(),
-            v_from_mps: 64.0,
-            v_to_mps: 46.0,
-            rate_per_m: 0.5e-3,
-            y0_m: 0.0045,
-            dt_s: sim.step_rule(StepSize::Auto).dt_at(46.0),
-        })
-        .unwrap();
-    let v_ramp = ramp_critical_speed(&ramp, MIN_HUNTING_PTP_M).expect("ramp v_n");
-    let mut state = None;
-    let mut v_cont = None;
-    for &v in speeds.iter().rev() {
-        let s = sim.simulate(&case(
-            &sim,
-            v,
-            if state.is_none() { 0.0045 } else { 0.0 },
-            state.clone(),
-        ));
-        if is_hunting(s.class(), s.ptp_m) {
-            v_cont = Some(v);
-        } else {
-            break;
-        }
-        state = s.final_state;
-    }
-    let v_cont = v_cont.expect("continuation v_n");
+    let descent = |from_mps, to_mps| Descent {
+        track: Track::straight(),
+        from_mps,
+        to_mps,
+        y0_m: 0.0045,
+        dt: StepSize::Auto,
+    };
+    let config = RampConfig {
+        descent: descent(64.0, 46.0),
+        rate_per_km: 0.5,
+    };
+    let v_ramp = ramp(&sim, &config).unwrap().v_n_mps.expect("ramp v_n");
+    let config = ContinuationConfig {
+        descent: descent(64.0, 50.0),
+        step_mps: 1.0,
+        distance_m: 2000.0,
+        early_stop: sim.batch_early_stop,
+    };
+    let v_cont = continuation(&sim, &config, |_| {})
+        .unwrap()
+        .v_n_mps
+        .expect("continuation v_n");
     println!("v_n: sweep {v_sweep}, ramp {v_ramp:.2}, continuation {v_cont}");
     // All three within 2 m/s. Measured with the Hertz-consistent region: sweep 59, ramp
     // 57.80, continuation 59 (README). With Kik and Piotrowski's region continuation sat

@@ -15,7 +15,7 @@ pub struct SweepPoint {
 }
 
 /// The critical speeds and flags of one radius.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct CriticalSpeeds {
     pub v_n_mps: Option<f64>,
     pub v_s_mps: Option<f64>,

@@ -20,6 +20,19 @@ pub use eigen::{eigenvalues, growth_rate, least_damped_oscillatory, max_real_par
 pub use jacobian::{jacobian, FdStep};
 pub use nalgebra::{Complex, DMatrix};
 
+/// Jacobian of the vehicle model of `sim` on `track` about its stationary solution at speed
+/// `v` [m/s].
+pub fn stationary_jacobian(
+    sim: &crate::simulate::Simulation,
+    track: &crate::track::Track,
+    v: f64,
+) -> anyhow::Result<DMatrix<f64>> {
+    let case = sim.track_case(track, v)?;
+    let model = sim.model(&case);
+    let x = crate::model::stationary::stationary_state(&model)?;
+    Ok(jacobian(&model, 0.0, &x, FdStep::default())?)
+}
+
 /// Why a linear analysis could not be done.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LinearError {

@@ -4,13 +4,13 @@
 
 use super::setup::{SetupArgs, TrackArgs};
 use crate::analysis::linear::{
-    critical_speed, jacobian, stability_scan, CriticalSpeedOptions, DMatrix, FdStep,
+    critical_speed, stability_scan, stationary_jacobian, CriticalSpeedOptions,
 };
 use crate::ensemble::parse_range;
 use crate::error::InputError;
-use crate::model::stationary::stationary_state;
+use crate::report::analyses::linear_csv;
+use crate::report::writer::write_text;
 use crate::report::{svg, Panel, Series, Style};
-use crate::simulate::Simulation;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -35,18 +35,6 @@ pub struct LinearArgs {
     pub plot: Option<PathBuf>,
 }
 
-/// Jacobian of the model about its stationary solution at speed `v`.
-pub(crate) fn jacobian_at(
-    sim: &Simulation,
-    track: &crate::track::Track,
-    v: f64,
-) -> anyhow::Result<DMatrix<f64>> {
-    let case = sim.track_case(track, v)?;
-    let model = sim.model(&case);
-    let x = stationary_state(&model)?;
-    Ok(jacobian(&model, 0.0, &x, FdStep::default())?)
-}
-
 pub fn run(args: &LinearArgs) -> anyhow::Result<()> {
     if let Some(v_n) = args.v_n.filter(|v| !(v.is_finite() && *v > 0.0)) {
         return Err(InputError::parameter("--v-n", v_n, "must be a positive speed [m/s]").into());
@@ -55,19 +43,8 @@ pub fn run(args: &LinearArgs) -> anyhow::Result<()> {
     let track = args.track.track()?;
     let speeds = parse_range(&args.speeds)?;
     let opts = CriticalSpeedOptions::default();
-    let scan = stability_scan(|v| jacobian_at(&sim, &track, v), &speeds, &opts)?;
-    let mut text = String::from("v_mps,growth_rate_1ps,frequency_hz,damping_ratio\n");
-    for p in &scan {
-        let (f, z) = p.mode.map_or((String::new(), String::new()), |m| {
-            (m.frequency_hz.to_string(), m.damping_ratio.to_string())
-        });
-        text += &format!(
-            "{},{},{f},{z}\n",
-            p.v_mps,
-            p.growth_rate.map(|g| g.to_string()).unwrap_or_default()
-        );
-    }
-    std::fs::write(&args.output, text).map_err(|e| InputError::io(&args.output, e))?;
+    let scan = stability_scan(|v| stationary_jacobian(&sim, &track, v), &speeds, &opts)?;
+    write_text(&args.output, &linear_csv(&scan))?;
     let (lo, hi) = (
         speeds.iter().cloned().fold(f64::INFINITY, f64::min),
         speeds.iter().cloned().fold(0.0, f64::max),
@@ -77,7 +54,7 @@ pub fn run(args: &LinearArgs) -> anyhow::Result<()> {
     } else {
         1.0
     };
-    let vc = critical_speed(|v| jacobian_at(&sim, &track, v), lo, hi, step, &opts)?;
+    let vc = critical_speed(|v| stationary_jacobian(&sim, &track, v), lo, hi, step, &opts)?;
     match &vc {
         Some(c) => println!(
             "linear critical speed v_c = {:.3} m/s ({:.3} Hz)",

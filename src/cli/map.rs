@@ -5,13 +5,13 @@
 
 use super::engine_args::EngineArgs;
 use super::setup::{SetupArgs, TrackArgs};
-use crate::analysis::critical::{critical_speeds, CriticalSpeeds, SweepPoint};
-use crate::classify::RunClass;
-use crate::ensemble::{parse_range, BatchResults, Case, Summary};
+use crate::analysis::map::evaluate_map;
+use crate::ensemble::parse_range;
 use crate::error::InputError;
-use crate::report::bifurcation::{sweep_panel, Branch, SweepValue};
+use crate::report::bifurcation::{map_panel, Metric};
 use crate::report::critical::{critical_csv, critical_table};
-use crate::report::{svg, Panel};
+use crate::report::svg;
+use crate::report::writer::write_text;
 use crate::simulate::StepSize;
 use crate::track::parse_radius;
 use clap::Args;
@@ -91,113 +91,23 @@ fn sweep(radii: &[f64], track: &TrackArgs, args: &SweepArgs, name: &str) -> anyh
         eprintln!("sharded run: merge the shards with `railstab merge`, then evaluate");
         return Ok(());
     }
-    let per_radius = evaluate(radii, &cases, &results);
+    let map = evaluate_map(radii, &cases, &results);
     let critical_path = args.engine.output.join(if name == "map" {
         "critical.csv"
     } else {
         "bifurcation_critical.csv"
     });
-    std::fs::write(&critical_path, critical_csv(&per_radius))
-        .map_err(|e| InputError::io(&critical_path, e))?;
+    write_text(&critical_path, &critical_csv(&map.critical))?;
     eprintln!("wrote {}", critical_path.display());
     for (file, label, metric) in [
         ("max.svg", "max y_lw [mm]", Metric::Max),
         ("ptp.svg", "p-t-p y_lw [mm]", Metric::Ptp),
     ] {
         let path = args.engine.output.join(format!("{name}_{file}"));
-        let panel = diagram(&cases, &results, label, metric, &per_radius);
+        let panel = map_panel(&map, label, metric);
         svg::write(&path, &[panel], 1).map_err(|e| InputError::io(&path, e))?;
         eprintln!("wrote {}", path.display());
     }
-    print!("{}", critical_table(&per_radius));
+    print!("{}", critical_table(&map.critical));
     Ok(())
-}
-
-#[derive(Clone, Copy)]
-enum Metric {
-    Max,
-    Ptp,
-}
-
-/// The grid cases of one radius that have a summary, with it (`inf == inf`, so straight
-/// track needs no special case).
-fn runs_of<'a>(
-    radius: f64,
-    cases: &'a [Case],
-    results: &'a BatchResults,
-) -> impl Iterator<Item = (&'a Case, &'a Summary)> + 'a {
-    cases
-        .iter()
-        .enumerate()
-        .filter(move |(_, c)| c.radius_m == radius)
-        .filter_map(|(i, c)| Some((c, results.get(i)?)))
-}
-
-/// Critical speeds per radius (straight track first, so curves can be flagged against it).
-fn evaluate(radii: &[f64], cases: &[Case], results: &BatchResults) -> Vec<(f64, CriticalSpeeds)> {
-    let points = |radius: f64| -> Vec<SweepPoint> {
-        runs_of(radius, cases, results)
-            .map(|(c, s)| SweepPoint {
-                v_mps: c.v_mps,
-                class: s.class(),
-                ptp_m: s.ptp_m,
-            })
-            .collect()
-    };
-    let straight = radii
-        .iter()
-        .any(|r| r.is_infinite())
-        .then(|| critical_speeds(&points(f64::INFINITY), None).v_n_mps)
-        .flatten();
-    radii
-        .iter()
-        .map(|&r| {
-            (
-                r,
-                critical_speeds(&points(r), if r.is_infinite() { None } else { straight }),
-            )
-        })
-        .collect()
-}
-
-/// The diagram of `metric` (see [`crate::report::bifurcation`]): one branch per radius, and
-/// for a single radius v_n and v_s as vertical lines too.
-fn diagram(
-    cases: &[Case],
-    results: &BatchResults,
-    label: &str,
-    metric: Metric,
-    per_radius: &[(f64, CriticalSpeeds)],
-) -> Panel {
-    let branches: Vec<Branch> = per_radius
-        .iter()
-        .map(|(r, critical)| Branch {
-            label: if r.is_infinite() {
-                "straight".to_string()
-            } else {
-                format!("R {r} m")
-            },
-            points: runs_of(*r, cases, results)
-                .map(|(c, s)| SweepValue {
-                    v_mps: c.v_mps,
-                    value: match metric {
-                        Metric::Max => s.y_max_m,
-                        Metric::Ptp => s.ptp_m,
-                    }
-                    .map(|v| v * 1e3),
-                    unbounded: s.class() == Some(RunClass::Unbounded),
-                })
-                .collect(),
-            critical,
-        })
-        .collect();
-    let mut panel = sweep_panel(&format!("{label} against speed"), label, &branches);
-    if let [(_, c)] = per_radius {
-        for (v, text) in [(c.v_n_mps, "v_n"), (c.v_s_mps, "v_s")] {
-            if let Some(v) = v {
-                panel.markers.push((v, text.to_string()));
-            }
-        }
-    }
-    panel
 }

@@ -10,6 +10,7 @@ use crate::error::InputError;
 use crate::geometry::elastic::WheelPose;
 use crate::geometry::patch::{patch_report, PatchMeasures, PatchReport, EXACT_LABEL};
 use crate::geometry::{RollModel, WheelSide};
+use crate::report::writer::{csv_text, display, records_text};
 use crate::report::{svg, Panel, Series, Style};
 use clap::{Args, ValueEnum};
 use std::fmt::Write as _;
@@ -104,7 +105,7 @@ pub fn run(args: &PatchArgs) -> anyhow::Result<()> {
         many => (sweep_csv(many), sweep_panels(many)),
     };
     if let Some(path) = &args.output {
-        std::fs::write(path, text).map_err(|e| InputError::io(path, e))?;
+        crate::report::writer::write_text(path, &text)?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
@@ -161,27 +162,35 @@ pub fn summary(report: &PatchReport, title: &str) -> String {
     out
 }
 
-/// The CSV: one row per strip.
+/// The CSV: one row per strip (columns per method, so text records).
 pub fn csv(report: &PatchReport) -> String {
-    let mut out = String::from("s_m,width_m,gap_m,cos_angle");
+    let mut header: Vec<String> = ["s_m", "width_m", "gap_m", "cos_angle"]
+        .map(String::from)
+        .into();
     for (label, _) in report.views() {
         let name = label.replace([' ', '-'], "_");
-        let _ = write!(out, ",half_length_{name}_m,load_{name}_n");
+        header.push(format!("half_length_{name}_m"));
+        header.push(format!("load_{name}_n"));
     }
-    out.push('\n');
-    for (k, strip) in report.strips.iter().enumerate() {
+    let rows = report.strips.iter().enumerate().map(|(k, strip)| {
         let gap = if strip.gap.is_finite() {
             format!("{}", strip.gap)
         } else {
             String::new()
         };
-        let _ = write!(out, "{},{},{gap},{}", strip.s, strip.width, strip.cos_angle);
+        let mut row = vec![
+            strip.s.to_string(),
+            strip.width.to_string(),
+            gap,
+            strip.cos_angle.to_string(),
+        ];
         for (_, view) in report.views() {
-            let _ = write!(out, ",{},{}", view.half_length[k], view.load[k]);
+            row.push(view.half_length[k].to_string());
+            row.push(view.load[k].to_string());
         }
-        out.push('\n');
-    }
-    out
+        row
+    });
+    records_text(std::iter::once(header).chain(rows))
 }
 
 /// Two panels: the outlines (± half-length against the position across) and the load per
@@ -222,27 +231,51 @@ fn outline_panels(report: &PatchReport) -> Vec<Panel> {
     vec![outline, loads]
 }
 
+/// A row of a sweep's CSV.
+#[derive(Debug, Default, serde::Serialize)]
+struct SweepRow {
+    #[serde(serialize_with = "display::num")]
+    y_rel_m: f64,
+    method: &'static str,
+    #[serde(serialize_with = "display::num")]
+    approach_m: f64,
+    patches: usize,
+    #[serde(serialize_with = "display::num")]
+    area_m2: f64,
+    #[serde(serialize_with = "display::num")]
+    semi_a_m: f64,
+    #[serde(serialize_with = "display::num")]
+    semi_b_m: f64,
+    #[serde(serialize_with = "display::num")]
+    load_centre_m: f64,
+    #[serde(serialize_with = "display::num")]
+    normal_force_n: f64,
+    #[serde(serialize_with = "display::opt")]
+    load_difference_to_exact: Option<f64>,
+}
+
 /// A sweep's CSV: one row per shift and method; the exact solution's columns empty where
 /// there is none.
 pub fn sweep_csv(reports: &[(f64, PatchReport)]) -> String {
-    let mut out = String::from(
-        "y_rel_m,method,approach_m,patches,area_m2,semi_a_m,semi_b_m,load_centre_m,\
-         normal_force_n,load_difference_to_exact\n",
-    );
+    let mut rows = Vec::new();
     for (y, report) in reports {
         for (label, view) in report.views() {
             let m = view.measures(&report.strips);
-            let difference = report
-                .load_difference_to_exact(view)
-                .map_or(String::new(), |d| d.to_string());
-            let _ = writeln!(
-                out,
-                "{y},{label},{},{},{},{},{},{},{},{difference}",
-                m.approach, view.patches, m.area, m.semi_a, m.semi_b, m.centre, m.normal_force
-            );
+            rows.push(SweepRow {
+                y_rel_m: *y,
+                method: label,
+                approach_m: m.approach,
+                patches: view.patches,
+                area_m2: m.area,
+                semi_a_m: m.semi_a,
+                semi_b_m: m.semi_b,
+                load_centre_m: m.centre,
+                normal_force_n: m.normal_force,
+                load_difference_to_exact: report.load_difference_to_exact(view),
+            });
         }
     }
-    out
+    csv_text(&rows)
 }
 
 /// A sweep's panels: approach, area, semi-axes and load centre (relative to the exact

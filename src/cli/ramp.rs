@@ -1,13 +1,16 @@
 //! `railstab ramp` (speed falling slowly within one run) and `railstab continuation` (runs
-//! in decreasing speed, each from the previous run's final state): two more ways to find v_n.
+//! in decreasing speed, each from the previous run's final state): their arguments, checked
+//! into [`crate::analysis::descent`]'s configurations, and their CSV and plot.
 
 use super::setup::{SetupArgs, TrackArgs};
-use crate::analysis::critical::{is_hunting, MIN_HUNTING_PTP_M};
-use crate::classify::RunClass;
-use crate::ensemble::{parse_range, Case, Simulator};
+use crate::analysis::descent::{
+    continuation, ramp as analysis_ramp, ContinuationConfig, Descent, RampConfig,
+};
 use crate::error::InputError;
+use crate::report::analyses::{continuation_csv, ramp_csv};
+use crate::report::writer::write_text;
 use crate::report::{svg, Panel, Series, Style};
-use crate::simulate::{ramp_critical_speed, RampCase, StepSize};
+use crate::simulate::StepSize;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -49,30 +52,37 @@ pub struct RampArgs {
     pub plot: Option<PathBuf>,
 }
 
+impl DescentArgs {
+    /// The checked descent.
+    fn descent(&self) -> Result<Descent, InputError> {
+        Ok(Descent {
+            track: self.track.track()?,
+            from_mps: self.from,
+            to_mps: self.to,
+            y0_m: self.y0,
+            dt: self.dt,
+        })
+    }
+}
+
 pub fn run_ramp(ramp: &RampArgs) -> anyhow::Result<()> {
     let args = &ramp.descent;
     let sim = args.setup.simulation()?;
-    let case = RampCase {
-        track: args.track.track()?,
-        v_from_mps: args.from,
-        v_to_mps: args.to,
-        rate_per_m: ramp.rate * 1e-3,
-        y0_m: args.y0,
-        dt_s: sim.step_rule(args.dt).dt_at(args.from.min(args.to)),
+    let config = RampConfig {
+        descent: args.descent()?,
+        rate_per_km: ramp.rate,
     };
-    let points = sim.ramp(&case)?;
-    let mut text = String::from("distance_m,v_mps,ptp_m\n");
-    for p in &points {
-        text += &format!("{},{},{}\n", p.distance_m, p.v_mps, p.ptp_m);
-    }
-    std::fs::write(&ramp.output, text).map_err(|e| InputError::io(&ramp.output, e))?;
-    if let Some((p, reason)) = points.last().and_then(|p| Some((p, p.stop?))) {
+    let result = analysis_ramp(&sim, &config)?;
+    write_text(&ramp.output, &ramp_csv(&result))?;
+    if let Some(stop) = &result.stop {
         println!(
-            "ramp: stopped unbounded ({reason}) at {:.1} m, v = {:.2} m/s",
-            p.distance_m, p.v_mps
+            "ramp: stopped unbounded ({}) at {:.1} m, v = {:.2} m/s",
+            stop.reason.as_str(),
+            stop.distance_m,
+            stop.v_mps
         );
     }
-    match ramp_critical_speed(&points, MIN_HUNTING_PTP_M) {
+    match result.v_n_mps {
         Some(v) => println!("ramp: the limit cycle dies at v_n = {v:.2} m/s"),
         None => println!(
             "ramp: no end of hunting between {} and {} m/s",
@@ -80,7 +90,11 @@ pub fn run_ramp(ramp: &RampArgs) -> anyhow::Result<()> {
         ),
     }
     if let Some(path) = &ramp.plot {
-        let series = points.iter().map(|p| (p.v_mps, p.ptp_m * 1e3)).collect();
+        let series = result
+            .windows
+            .iter()
+            .map(|p| (p.v_mps, p.ptp_m * 1e3))
+            .collect();
         let panel = Panel::new("Ramping method", "v [m/s]", "local p-t-p y_lw [mm]")
             .with(Series::new("ramp", series, Style::Line));
         svg::write(path, &[panel], 1).map_err(|e| InputError::io(path, e))?;
@@ -110,62 +124,24 @@ pub struct ContinuationArgs {
 
 pub fn run_continuation(cont: &ContinuationArgs) -> anyhow::Result<()> {
     let args = &cont.descent;
-    if !(cont.step > 0.0 && args.to < args.from) {
-        return Err(InputError::parameter(
-            "--step",
-            cont.step,
-            "need a positive step and --to < --from",
-        )
-        .into());
-    }
-    let mut sim = args.setup.simulation()?;
-    sim.batch_early_stop = !cont.no_early_stop;
-    let track = args.track.track()?;
-    let speeds = parse_range(&format!("{}:{}:{}", args.from, args.to, -cont.step))?;
-    let mut state: Option<Vec<f64>> = None;
-    let mut text = String::from("v_mps,status,y_max_m,y_min_m,ptp_m,frequency_hz\n");
-    let mut v_n = None;
-    let step = sim.step_rule(args.dt);
-    for v in speeds {
-        let case = Case {
-            v_mps: v,
-            radius_m: track.radius_m(),
-            turn: track.turn(),
-            cant: track.cant_rule(),
-            y0_m: if state.is_none() { args.y0 } else { 0.0 },
-            yaw0_rad: 0.0,
-            distance_m: cont.distance,
-            dt_s: step.dt_at(v),
-            initial_state: state.clone(),
-        };
-        case.validate()?;
-        let summary = sim.simulate(&case);
-        let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
-        text += &format!(
-            "{v},{},{},{},{},{}\n",
-            summary.status,
-            opt(summary.y_max_m),
-            opt(summary.y_min_m),
-            opt(summary.ptp_m),
-            opt(summary.frequency_hz)
-        );
+    let config = ContinuationConfig {
+        descent: args.descent()?,
+        step_mps: cont.step,
+        distance_m: cont.distance,
+        early_stop: !cont.no_early_stop,
+    };
+    config.validate()?;
+    let sim = args.setup.simulation()?;
+    let result = continuation(&sim, &config, |row| {
         eprintln!(
-            "v {v} m/s: {} p-t-p {:.3} mm",
-            summary.status,
-            summary.ptp_m.unwrap_or(0.0) * 1e3
-        );
-        if is_hunting(summary.class(), summary.ptp_m) {
-            v_n = Some(v);
-        } else if v_n.is_some() && summary.class() == Some(RunClass::Stationary) {
-            break;
-        }
-        state = summary.final_state.clone();
-        if state.is_none() {
-            break;
-        }
-    }
-    std::fs::write(&cont.output, text).map_err(|e| InputError::io(&cont.output, e))?;
-    match v_n {
+            "v {} m/s: {} p-t-p {:.3} mm",
+            row.v_mps,
+            row.status,
+            row.ptp_m.unwrap_or(0.0) * 1e3
+        )
+    })?;
+    write_text(&cont.output, &continuation_csv(&result))?;
+    match result.v_n_mps {
         Some(v) => {
             println!("continuation: lowest speed with a sustained limit cycle v_n = {v} m/s")
         }

@@ -1,13 +1,13 @@
-//! `railstab threshold`: for each speed, a dense sweep of the initial displacement y0; the
-//! threshold between decay and hunting traces the unstable periodic branch, and speeds where
-//! different y0 end on different attractors are reported.
+//! `railstab threshold`: the arguments of the threshold sweep (see
+//! [`crate::analysis::threshold`]), its batch, `threshold.csv` and `threshold.svg`.
 
 use super::engine_args::EngineArgs;
 use super::setup::{SetupArgs, TrackArgs};
-use crate::analysis::critical::is_hunting;
-use crate::classify::RunClass;
-use crate::ensemble::{parse_range, Summary};
+use crate::analysis::threshold::{threshold, ThresholdGrid};
+use crate::ensemble::parse_range;
 use crate::error::InputError;
+use crate::report::analyses::{attractor_labels, threshold_csv};
+use crate::report::writer::write_text;
 use crate::report::{svg, Panel, Series, Style};
 use crate::simulate::StepSize;
 use crate::track::parse_radius;
@@ -37,26 +37,17 @@ pub struct ThresholdArgs {
     pub engine: EngineArgs,
 }
 
-/// The outcome of one run, coarse enough to compare attractors.
-fn attractor(s: &Summary) -> String {
-    if is_hunting(s.class(), s.ptp_m) {
-        return format!("hunting p-t-p {:.1} mm", s.ptp_m.unwrap_or(0.0) * 1e3);
-    }
-    match s.class() {
-        Some(RunClass::Periodic) | Some(RunClass::Stationary) => "decay".to_string(),
-        Some(c) => c.as_str().to_string(),
-        None => "failed".to_string(),
-    }
-}
-
 pub fn run(args: &ThresholdArgs) -> anyhow::Result<()> {
     let radius = parse_radius(&args.track.radius)?;
-    let speeds = parse_range(&args.speeds)?;
-    let mut y0s = parse_range(&args.y0)?;
-    y0s.sort_by(f64::total_cmp);
+    let grid = ThresholdGrid::new(parse_range(&args.speeds)?, parse_range(&args.y0)?)?;
     let (cases, backend) = args.engine.prepare(&args.setup, args.dt, |dt| {
-        args.track
-            .case_grid(&[radius], speeds.clone(), y0s.clone(), args.distance, dt)
+        args.track.case_grid(
+            &[radius],
+            grid.speeds.clone(),
+            grid.y0s.clone(),
+            args.distance,
+            dt,
+        )
     })?;
     let (results, _) =
         args.engine
@@ -64,39 +55,22 @@ pub fn run(args: &ThresholdArgs) -> anyhow::Result<()> {
     if args.engine.shard.is_some() {
         return Ok(());
     }
-    let mut text = String::from("v_mps,threshold_y0_m,hunting_ptp_m,attractors\n");
-    let mut branch = Vec::new();
-    for (k, &v) in speeds.iter().enumerate() {
-        // Cases are speed-major, y0 inner, in ascending y0.
-        let row: Vec<&Summary> = (0..y0s.len())
-            .filter_map(|j| results.get(k * y0s.len() + j))
-            .collect();
-        let kinds: Vec<String> = row.iter().map(|s| attractor(s)).collect();
-        let first_hunting = kinds.iter().position(|a| a.starts_with("hunting"));
-        let threshold = first_hunting
-            .filter(|&j| j > 0 && kinds[..j].iter().all(|a| a == "decay"))
-            .map(|j| 0.5 * (y0s[j - 1] + y0s[j]));
-        let ptp = first_hunting.and_then(|j| row[j].ptp_m);
-        let mut distinct: Vec<&String> = kinds.iter().collect();
-        distinct.sort();
-        distinct.dedup();
-        let attractors = distinct
-            .iter()
-            .map(|s| s.as_str())
-            .collect::<Vec<_>>()
-            .join("; ");
-        if distinct.len() > 1 {
-            eprintln!("v = {v} m/s: different y0 end on different attractors: {attractors}");
-        }
-        if let Some(t) = threshold {
-            branch.push((v, t * 1e3));
-        }
-        let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
-        text += &format!("{v},{},{},{attractors}\n", opt(threshold), opt(ptp));
+    let result = threshold(&grid, &results);
+    for row in result.rows.iter().filter(|r| r.mixed()) {
+        eprintln!(
+            "v = {} m/s: different y0 end on different attractors: {}",
+            row.v_mps,
+            attractor_labels(row)
+        );
     }
     let path = args.engine.output.join("threshold.csv");
-    std::fs::write(&path, text).map_err(|e| InputError::io(&path, e))?;
+    write_text(&path, &threshold_csv(&result))?;
     let svg_path = args.engine.output.join("threshold.svg");
+    let branch = result
+        .branch()
+        .into_iter()
+        .map(|(v, y0)| (v, y0 * 1e3))
+        .collect();
     let panel = Panel::new(
         "Unstable periodic branch (threshold y0)",
         "v [m/s]",

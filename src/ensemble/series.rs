@@ -224,11 +224,15 @@ pub struct CaseSeries {
 impl CaseSeries {
     /// Writes the series as CSV (header [`SERIES_COLUMNS`], one row per sample).
     pub fn write_csv(&self, mut out: impl Write) -> std::io::Result<()> {
-        writeln!(out, "{}", SERIES_COLUMNS.join(","))?;
+        let mut w = csv::WriterBuilder::new()
+            .terminator(csv::Terminator::Any(b'\n'))
+            .from_writer(&mut out);
+        w.write_record(SERIES_COLUMNS)?;
         for s in &self.samples {
-            let row: Vec<String> = s.values().iter().map(|v| format!("{v:.9e}")).collect();
-            writeln!(out, "{}", row.join(","))?;
+            w.write_record(s.values().iter().map(|v| format!("{v:.9e}")))?;
         }
+        w.flush()?;
+        drop(w);
         out.flush()
     }
 

@@ -6,6 +6,7 @@
 
 use super::svg::{Panel, Series, Style, Symbol};
 use crate::analysis::critical::CriticalSpeeds;
+use crate::analysis::map::MapResult;
 
 /// One swept speed of a branch: its value in the diagram's unit (`None`: nothing to draw,
 /// e.g. a failed case) and whether the run was unbounded.
@@ -100,6 +101,55 @@ pub fn sweep_panel(title: &str, y_label: &str, branches: &[Branch]) -> Panel {
     for (i, (symbol, text)) in key.into_iter().enumerate() {
         if used[i] {
             panel.key.push((symbol, text.to_string()));
+        }
+    }
+    panel
+}
+
+/// Which value of a run a map diagram shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Metric {
+    /// max y_lw.
+    Max,
+    /// p-t-p y_lw.
+    Ptp,
+}
+
+/// The diagram of `metric` (in mm, axis `label`) of an evaluated map: one branch per
+/// radius, and for a single radius v_n and v_s as vertical lines too.
+pub fn map_panel(map: &MapResult, label: &str, metric: Metric) -> Panel {
+    let branches: Vec<Branch> = map
+        .sweeps
+        .iter()
+        .zip(&map.critical)
+        .map(|(sweep, critical)| Branch {
+            label: if sweep.radius_m.is_infinite() {
+                "straight".to_string()
+            } else {
+                format!("R {} m", sweep.radius_m)
+            },
+            points: sweep
+                .runs
+                .iter()
+                .map(|r| SweepValue {
+                    v_mps: r.v_mps,
+                    value: match metric {
+                        Metric::Max => r.y_max_m,
+                        Metric::Ptp => r.ptp_m,
+                    }
+                    .map(|v| v * 1e3),
+                    unbounded: r.unbounded(),
+                })
+                .collect(),
+            critical: &critical.speeds,
+        })
+        .collect();
+    let mut panel = sweep_panel(&format!("{label} against speed"), label, &branches);
+    if let [c] = map.critical.as_slice() {
+        for (v, text) in [(c.speeds.v_n_mps, "v_n"), (c.speeds.v_s_mps, "v_s")] {
+            if let Some(v) = v {
+                panel.markers.push((v, text.to_string()));
+            }
         }
     }
     panel

@@ -2,7 +2,8 @@
 //! parameter value by single shooting ([`solve_orbit`]: Newton on `phi(x0, T) - x0 = 0` with
 //! the start on a Poincaré section), its Floquet multipliers from the monodromy matrix
 //! ([`Floquet`]), and the branch of orbits followed in the parameter by pseudo-arclength
-//! continuation through folds down to the Hopf point ([`follow_branch`]).
+//! continuation through folds down to the Hopf point ([`follow_branch`]), and the whole
+//! study of one track's branch as one call ([`orbit_study`]).
 //!
 //! Everything runs on a [`Flow`]: a batch of trajectories of fixed duration. The monodromy
 //! matrix's columns are one such batch (base run plus one run per perturbed state component
@@ -17,12 +18,14 @@ mod branch;
 mod flow;
 mod newton;
 mod orbit;
+pub mod study;
 mod vehicle;
 
 pub use branch::{follow_branch, Branch, BranchEnd, BranchOptions, BranchPoint};
 pub use flow::{integrate, run_on_pool, Flow, FlowRun, Section};
 pub use newton::{correct, linearize, Constraint, Converged, Linearization, NewtonOptions, Point};
 pub use orbit::{cycle_guess, solve_orbit, steps_for, Floquet, Orbit, TRIVIAL_TOLERANCE};
+pub use study::{orbit_study, BranchSummary, OrbitStudy, OrbitStudyResult};
 pub use vehicle::{VehicleFlow, ORBIT_MAX_DT_S};
 
 /// Why an orbit could not be computed.

@@ -1,0 +1,112 @@
+//! The stability map's evaluation: a batch of speed sweeps over radii (straight track
+//! included) read back per radius, with the critical speeds of each ([`critical_speeds`]);
+//! curves are flagged against the straight track's v_n when the map has one.
+
+use super::critical::{critical_speeds, CriticalSpeeds, SweepPoint};
+use crate::classify::RunClass;
+use crate::ensemble::{BatchResults, Case};
+use serde::Serialize;
+
+/// One run of a radius's sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SweepRun {
+    pub v_mps: f64,
+    pub y0_m: f64,
+    /// `None` for a failed case.
+    pub class: Option<RunClass>,
+    pub y_max_m: Option<f64>,
+    pub ptp_m: Option<f64>,
+}
+
+impl SweepRun {
+    /// True when the run left the tables or the motion grew without bound.
+    pub fn unbounded(&self) -> bool {
+        self.class == Some(RunClass::Unbounded)
+    }
+}
+
+/// The runs of one radius (`inf`: straight track), in grid order.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RadiusSweep {
+    pub radius_m: f64,
+    pub runs: Vec<SweepRun>,
+}
+
+/// The critical speeds of one radius.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CriticalRow {
+    pub radius_m: f64,
+    #[serde(flatten)]
+    pub speeds: CriticalSpeeds,
+}
+
+/// The evaluated map: every radius's runs and critical speeds, in the order of the radii.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapResult {
+    pub sweeps: Vec<RadiusSweep>,
+    pub critical: Vec<CriticalRow>,
+}
+
+/// Evaluates the batch `results` of the grid `cases` per radius of `radii` (cases without a
+/// summary, e.g. of another shard, are left out).
+pub fn evaluate_map(radii: &[f64], cases: &[Case], results: &BatchResults) -> MapResult {
+    let sweeps: Vec<RadiusSweep> = radii
+        .iter()
+        .map(|&radius_m| RadiusSweep {
+            radius_m,
+            // `inf == inf`, so straight track needs no special case.
+            runs: cases
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.radius_m == radius_m)
+                .filter_map(|(i, c)| {
+                    let s = results.get(i)?;
+                    Some(SweepRun {
+                        v_mps: c.v_mps,
+                        y0_m: c.y0_m,
+                        class: s.class(),
+                        y_max_m: s.y_max_m,
+                        ptp_m: s.ptp_m,
+                    })
+                })
+                .collect(),
+        })
+        .collect();
+    MapResult {
+        critical: critical_rows(&sweeps),
+        sweeps,
+    }
+}
+
+/// Critical speeds per radius (straight track first, so curves can be flagged against it).
+pub fn critical_rows(sweeps: &[RadiusSweep]) -> Vec<CriticalRow> {
+    let points = |sweep: &RadiusSweep| -> Vec<SweepPoint> {
+        sweep
+            .runs
+            .iter()
+            .map(|r| SweepPoint {
+                v_mps: r.v_mps,
+                class: r.class,
+                ptp_m: r.ptp_m,
+            })
+            .collect()
+    };
+    let straight = sweeps
+        .iter()
+        .find(|s| s.radius_m.is_infinite())
+        .and_then(|s| critical_speeds(&points(s), None).v_n_mps);
+    sweeps
+        .iter()
+        .map(|s| CriticalRow {
+            radius_m: s.radius_m,
+            speeds: critical_speeds(
+                &points(s),
+                if s.radius_m.is_infinite() {
+                    None
+                } else {
+                    straight
+                },
+            ),
+        })
+        .collect()
+}

@@ -1,0 +1,136 @@
+//! The analyses as library calls (no binary): the physics numbers that the command-line
+//! tests used to read back from the binary's output — the contact model's effect on a run,
+//! the linear growth rates and critical speeds of the creep descriptions — and quick runs
+//! of the descending-speed methods through their typed results.
+
+use railstab::analysis::descent::{continuation, ramp, ContinuationConfig, Descent, RampConfig};
+use railstab::analysis::linear::{
+    critical_speed, stability_scan, stationary_jacobian, CriticalSpeedOptions,
+};
+use railstab::contact::{ContactModel, CreepPatch, PatchRegion};
+use railstab::simulate::{Precision, RunCase, Simulation, StepSize};
+use railstab::track::Track;
+use railstab::vehicle::Vehicle;
+
+/// HSFV1 on S1002/UIC60 with the vehicle's contact settings changed by `change`.
+fn simulation(change: impl FnOnce(&mut Vehicle)) -> Simulation {
+    let mut vehicle = Vehicle::hsfv1();
+    change(&mut vehicle);
+    Simulation::from_profiles(vehicle, "s1002", "uic60").unwrap()
+}
+
+#[test]
+fn the_elastic_tables_remove_the_rigid_low_speed_cycle() {
+    // At 10 m/s the rigid tables' centre jump keeps a 1 mm cycle; with the elastic ones the
+    // motion decays (still a few µm in the tail of 300 m).
+    let ptp = |model: ContactModel| -> f64 {
+        let sim = simulation(|v| v.contact.contact_model = model);
+        let case = RunCase {
+            track: Track::straight(),
+            speed_mps: 10.0,
+            y0_m: 0.0045,
+            yaw0_rad: 0.0,
+            distance_m: 300.0,
+            dt_s: sim.step_rule(StepSize::Auto).dt_at(10.0),
+            precision: Precision::F64,
+            early_stop: true,
+        };
+        sim.run(&case, None).unwrap().classification.ptp_m
+    };
+    let (rigid, elastic) = (ptp(ContactModel::Rigid), ptp(ContactModel::Elastic));
+    assert!(rigid > 5e-4, "rigid p-t-p {rigid}");
+    assert!(
+        elastic < 0.1 * rigid,
+        "elastic p-t-p {elastic}, rigid {rigid}"
+    );
+}
+
+#[test]
+fn growth_rate_changes_sign_between_30_and_70_mps() {
+    let sim = simulation(|_| {});
+    let track = Track::straight();
+    let speeds: Vec<f64> = (0..5).map(|k| 30.0 + 10.0 * k as f64).collect();
+    let scan = stability_scan(
+        |v| stationary_jacobian(&sim, &track, v),
+        &speeds,
+        &CriticalSpeedOptions::default(),
+    )
+    .unwrap();
+    let growth: Vec<f64> = scan.iter().map(|p| p.growth_rate.unwrap()).collect();
+    assert!(
+        growth[0] < 0.0 && growth[4] > 0.0,
+        "stable at 30 m/s, unstable at 70 m/s: {growth:?}"
+    );
+}
+
+#[test]
+fn creep_descriptions_give_the_readme_critical_speeds() {
+    // The linear critical speed on straight track: the shaped kernel on the elastic patches
+    // (the default), the equivalent ellipse alone, and the shaped kernel on Kik and
+    // Piotrowski's patches (README, validation table).
+    let v_c = |change: &dyn Fn(&mut Vehicle)| -> f64 {
+        let sim = simulation(change);
+        let track = Track::straight();
+        critical_speed(
+            |v| stationary_jacobian(&sim, &track, v),
+            44.0,
+            64.0,
+            1.0,
+            &CriticalSpeedOptions::default(),
+        )
+        .unwrap()
+        .expect("a critical speed in 44..64 m/s")
+        .v_c_mps
+    };
+    let shaped = v_c(&|v| v.contact.creep_patch = CreepPatch::Shaped);
+    let ellipse = v_c(&|v| v.contact.creep_patch = CreepPatch::Ellipse);
+    let kik_piotrowski = v_c(&|v| v.contact.patch_region = PatchRegion::KikPiotrowski);
+    assert!((shaped - 58.59).abs() < 0.05, "shaped v_c {shaped}");
+    assert!((ellipse - 58.19).abs() < 0.05, "ellipse v_c {ellipse}");
+    assert!(
+        (kik_piotrowski - 51.15).abs() < 0.05,
+        "Kik-Piotrowski v_c {kik_piotrowski}"
+    );
+}
+
+#[test]
+fn ramp_and_continuation_return_their_windows_and_speeds() {
+    let sim = simulation(|_| {});
+    let descent = |from_mps, to_mps| Descent {
+        track: Track::straight(),
+        from_mps,
+        to_mps,
+        y0_m: 0.0045,
+        dt: StepSize::Auto,
+    };
+    let result = ramp(
+        &sim,
+        &RampConfig {
+            descent: descent(30.0, 28.0),
+            rate_per_km: 20.0,
+        },
+    )
+    .unwrap();
+    // 2 m/s at 20 (m/s)/km: 100 m in 20 m windows, the speed falling, nothing unbounded.
+    assert!(result.windows.len() >= 4, "{result:?}");
+    assert!(result.windows.windows(2).all(|w| w[1].v_mps < w[0].v_mps));
+    assert!(result.windows.iter().all(|w| w.v_mps >= 28.0 - 1e-9 && w.v_mps < 30.0));
+    assert_eq!(result.stop, None);
+    let config = ContinuationConfig {
+        descent: descent(30.0, 20.0),
+        step_mps: 10.0,
+        distance_m: 40.0,
+        early_stop: true,
+    };
+    let mut seen = Vec::new();
+    let result = continuation(&sim, &config, |row| seen.push(row.v_mps)).unwrap();
+    let speeds: Vec<f64> = result.rows.iter().map(|r| r.v_mps).collect();
+    assert_eq!(seen, speeds);
+    assert_eq!(speeds[0], 30.0);
+    assert!(speeds.len() <= 2);
+    let upwards = ContinuationConfig {
+        descent: descent(20.0, 30.0),
+        ..config
+    };
+    assert!(continuation(&sim, &upwards, |_| {}).is_err());
+}
