@@ -114,7 +114,10 @@ fn ramp_and_continuation_return_their_windows_and_speeds() {
     // 2 m/s at 20 (m/s)/km: 100 m in 20 m windows, the speed falling, nothing unbounded.
     assert!(result.windows.len() >= 4, "{result:?}");
     assert!(result.windows.windows(2).all(|w| w[1].v_mps < w[0].v_mps));
-    assert!(result.windows.iter().all(|w| w.v_mps >= 28.0 - 1e-9 && w.v_mps < 30.0));
+    assert!(result
+        .windows
+        .iter()
+        .all(|w| w.v_mps >= 28.0 - 1e-9 && w.v_mps < 30.0));
     assert_eq!(result.stop, None);
     let config = ContinuationConfig {
         descent: descent(30.0, 20.0),

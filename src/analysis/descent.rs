@@ -141,10 +141,7 @@ pub fn continuation(
     let d = &config.descent;
     let mut sim = sim.clone();
     sim.batch_early_stop = config.early_stop;
-    let speeds = parse_range(&format!(
-        "{}:{}:{}",
-        d.from_mps, d.to_mps, -config.step_mps
-    ))?;
+    let speeds = parse_range(&format!("{}:{}:{}", d.from_mps, d.to_mps, -config.step_mps))?;
     let step = sim.step_rule(d.dt);
     let mut state: Option<Vec<f64>> = None;
     let mut out = ContinuationResult {

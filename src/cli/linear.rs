@@ -54,7 +54,13 @@ pub fn run(args: &LinearArgs) -> anyhow::Result<()> {
     } else {
         1.0
     };
-    let vc = critical_speed(|v| stationary_jacobian(&sim, &track, v), lo, hi, step, &opts)?;
+    let vc = critical_speed(
+        |v| stationary_jacobian(&sim, &track, v),
+        lo,
+        hi,
+        step,
+        &opts,
+    )?;
     match &vc {
         Some(c) => println!(
             "linear critical speed v_c = {:.3} m/s ({:.3} Hz)",

@@ -51,8 +51,7 @@ pub fn header<R: CsvRow>() -> Vec<String> {
     let mut w = csv::WriterBuilder::new()
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(Vec::new());
-    w.serialize(R::default())
-        .expect("a default row serialises");
+    w.serialize(R::default()).expect("a default row serialises");
     let bytes = w.into_inner().expect("writing into memory cannot fail");
     let text = String::from_utf8(bytes).expect("CSV of UTF-8 fields is UTF-8");
     let line = text.lines().next().unwrap_or_default().to_string();
