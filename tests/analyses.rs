@@ -137,3 +137,19 @@ fn ramp_and_continuation_return_their_windows_and_speeds() {
     };
     assert!(continuation(&sim, &upwards, |_| {}).is_err());
 }
+
+#[test]
+fn orbit_study_checks_its_window_before_any_work() {
+    use railstab::analysis::orbits::OrbitStudy;
+    let same = OrbitStudy::new(Track::straight(), 50.0, 50.0);
+    assert!(same.validate().unwrap_err().to_string().contains("--to"));
+    let study = OrbitStudy {
+        step_mps: -1.0,
+        ..OrbitStudy::new(Track::straight(), 65.0, 30.0)
+    };
+    assert!(study.validate().unwrap_err().to_string().contains("--step"));
+    let good = OrbitStudy::new(Track::straight(), 65.0, 30.0);
+    assert!(good.validate().is_ok());
+    assert_eq!(good.window(), (30.0, 65.0));
+    assert_eq!(good.branch_options().direction, -1.0);
+}

@@ -110,3 +110,60 @@ pub fn critical_rows(sweeps: &[RadiusSweep]) -> Vec<CriticalRow> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ensemble::{Status, Summary};
+    use crate::track::{CantRule, Turn};
+
+    fn case(radius_m: f64, v_mps: f64) -> Case {
+        Case {
+            v_mps,
+            radius_m,
+            turn: Turn::Right,
+            cant: CantRule::default(),
+            y0_m: 0.0045,
+            yaw0_rad: 0.0,
+            distance_m: 100.0,
+            dt_s: 5e-4,
+            initial_state: None,
+        }
+    }
+
+    fn summary(class: RunClass, ptp_m: f64) -> Summary {
+        let mut s = Summary::failed("x");
+        s.status = Status::Run(class);
+        s.failure = None;
+        s.ptp_m = Some(ptp_m);
+        s.y_max_m = Some(ptp_m / 2.0);
+        s
+    }
+
+    #[test]
+    fn map_reads_each_radius_and_flags_curves_against_the_straight_track() {
+        let cases = vec![
+            case(600.0, 40.0),
+            case(600.0, 50.0),
+            case(f64::INFINITY, 40.0),
+            case(f64::INFINITY, 50.0),
+        ];
+        let results = BatchResults {
+            results: vec![
+                (0, summary(RunClass::Periodic, 5e-3)),
+                (1, summary(RunClass::Periodic, 6e-3)),
+                (2, summary(RunClass::Stationary, 0.0)),
+                // Case 3 in another shard: left out.
+            ],
+            resumed: 0,
+            ran: 3,
+        };
+        let map = evaluate_map(&[600.0, f64::INFINITY], &cases, &results);
+        assert_eq!(map.sweeps[0].runs.len(), 2);
+        assert_eq!(map.sweeps[1].runs.len(), 1);
+        assert_eq!(map.critical[0].radius_m, 600.0);
+        assert_eq!(map.critical[0].speeds.v_n_mps, Some(40.0));
+        assert_eq!(map.critical[1].speeds.v_n_mps, None);
+        assert!(map.sweeps[0].runs.iter().all(|r| !r.unbounded()));
+    }
+}

@@ -183,4 +183,25 @@ mod tests {
         assert_eq!(row.threshold_y0_m, None);
         assert!(row.mixed());
     }
+
+    #[test]
+    fn threshold_reads_the_grid_speed_major() {
+        let grid = ThresholdGrid::new(vec![40.0, 60.0], vec![0.003, 0.001]).unwrap();
+        assert_eq!(grid.y0s, vec![0.001, 0.003]);
+        let results = BatchResults {
+            results: vec![
+                (0, run(RunClass::Stationary, 0.0)),
+                (1, run(RunClass::Stationary, 0.0)),
+                (2, run(RunClass::Stationary, 0.0)),
+                (3, run(RunClass::Periodic, 4e-3)),
+            ],
+            resumed: 0,
+            ran: 4,
+        };
+        let result = threshold(&grid, &results);
+        assert_eq!(result.rows[0].threshold_y0_m, None);
+        assert_eq!(result.rows[1].threshold_y0_m, Some(0.002));
+        assert_eq!(result.branch(), vec![(60.0, 0.002)]);
+        assert!(ThresholdGrid::new(vec![], vec![0.001]).is_err());
+    }
 }
