@@ -6,6 +6,8 @@ pub mod analyses;
 pub mod bifurcation;
 pub mod critical;
 pub mod orbits;
+pub mod patch;
+pub mod run;
 pub mod svg;
 pub mod tables;
 pub mod writer;
