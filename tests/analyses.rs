@@ -153,3 +153,48 @@ fn orbit_study_checks_its_window_before_any_work() {
     assert_eq!(good.window(), (30.0, 65.0));
     assert_eq!(good.branch_options().direction, -1.0);
 }
+
+#[test]
+fn map_and_threshold_run_as_library_calls() {
+    use railstab::analysis::map::run_map;
+    use railstab::analysis::threshold::{run_threshold, Attractor};
+    use railstab::ensemble::{CaseGrid, CpuBackend};
+    use railstab::track::{CantRule, Turn};
+    let sim = simulation(|_| {});
+    let grid = CaseGrid {
+        radii: vec![750.0, f64::INFINITY],
+        speeds: vec![20.0, 40.0],
+        y0s: vec![0.0045],
+        yaw0s: vec![0.0],
+        turn: Turn::Right,
+        cant: CantRule::default(),
+        distance_m: 40.0,
+        dt: sim.step_rule(StepSize::Auto),
+    };
+    let backend = CpuBackend::new(sim, 2);
+    let map = run_map(&backend, &grid).unwrap();
+    assert_eq!(map.critical.len(), 2);
+    assert_eq!(map.critical[1].radius_m, f64::INFINITY);
+    assert!(map.sweeps.iter().all(|s| s.runs.len() == 2));
+    // 40 m is too short for a settled cycle: no v_n anywhere.
+    assert!(map.critical.iter().all(|c| c.speeds.v_n_mps.is_none()));
+    let json = serde_json::to_value(&map).unwrap();
+    assert_eq!(json["critical"][0]["radius_m"], 750.0);
+    let threshold_grid = CaseGrid {
+        radii: vec![f64::INFINITY],
+        y0s: vec![0.001, 0.003],
+        ..grid.clone()
+    };
+    let result = run_threshold(&backend, &threshold_grid).unwrap();
+    assert_eq!(result.rows.len(), 2);
+    assert!(result.rows.iter().all(|r| r.threshold_y0_m.is_none()));
+    assert!(result
+        .rows
+        .iter()
+        .all(|r| !r.attractors.contains(&Attractor::Failed)));
+    let descending = CaseGrid {
+        y0s: vec![0.003, 0.001],
+        ..threshold_grid
+    };
+    assert!(run_threshold(&backend, &descending).is_err());
+}

@@ -1,10 +1,11 @@
 //! The stability map's evaluation: a batch of speed sweeps over radii (straight track
 //! included) read back per radius, with the critical speeds of each ([`critical_speeds`]);
-//! curves are flagged against the straight track's v_n when the map has one.
+//! curves are flagged against the straight track's v_n when the map has one. [`run_map`]
+//! runs a grid in memory and evaluates it in one call.
 
 use super::critical::{critical_speeds, CriticalSpeeds, SweepPoint};
 use crate::classify::RunClass;
-use crate::ensemble::{BatchResults, Case};
+use crate::ensemble::{run_in_memory, Backend, BatchResults, Case, CaseGrid};
 use serde::Serialize;
 
 /// One run of a radius's sweep.
@@ -76,6 +77,24 @@ pub fn evaluate_map(radii: &[f64], cases: &[Case], results: &BatchResults) -> Ma
         critical: critical_rows(&sweeps),
         sweeps,
     }
+}
+
+/// Runs the map `grid` on `backend` in memory (no results file, no progress bar) and
+/// evaluates it: the library form of `railstab map`.
+pub fn run_map(backend: &dyn Backend, grid: &CaseGrid) -> anyhow::Result<MapResult> {
+    let cases = grid.cases()?;
+    let results = in_memory(backend, &cases)?;
+    Ok(evaluate_map(&grid.radii, &cases, &results))
+}
+
+/// The summaries of `cases` on `backend` as the results of a whole (unsharded) batch.
+pub(crate) fn in_memory(backend: &dyn Backend, cases: &[Case]) -> anyhow::Result<BatchResults> {
+    let summaries = run_in_memory(backend, cases, None)?;
+    Ok(BatchResults {
+        ran: summaries.len(),
+        resumed: 0,
+        results: summaries.into_iter().enumerate().collect(),
+    })
 }
 
 /// Critical speeds per radius (straight track first, so curves can be flagged against it).

@@ -5,7 +5,7 @@
 
 use super::critical::is_hunting;
 use crate::classify::RunClass;
-use crate::ensemble::{BatchResults, Summary};
+use crate::ensemble::{Backend, BatchResults, CaseGrid, Summary};
 use crate::error::InputError;
 use serde::Serialize;
 
@@ -28,6 +28,27 @@ impl ThresholdGrid {
         }
         y0s.sort_by(f64::total_cmp);
         Ok(ThresholdGrid { speeds, y0s })
+    }
+
+    /// The threshold grid of a batch grid of one radius and one yaw; its y0 must ascend (the
+    /// batch's order is the analysis's).
+    pub fn of_cases(grid: &CaseGrid) -> Result<ThresholdGrid, InputError> {
+        if grid.radii.len() != 1 || grid.yaw0s.len() != 1 {
+            return Err(InputError::parameter(
+                "grid",
+                format!("{} radii, {} yaws", grid.radii.len(), grid.yaw0s.len()),
+                "a threshold sweep has one radius and one yaw",
+            ));
+        }
+        let checked = ThresholdGrid::new(grid.speeds.clone(), grid.y0s.clone())?;
+        if checked.y0s != grid.y0s {
+            return Err(InputError::parameter(
+                "--y0",
+                format!("{:?}", grid.y0s),
+                "must ascend",
+            ));
+        }
+        Ok(checked)
     }
 
     /// The grid index of speed `k`, displacement `j`.
@@ -127,6 +148,14 @@ pub fn threshold(grid: &ThresholdGrid, results: &BatchResults) -> ThresholdResul
         })
         .collect();
     ThresholdResult { rows }
+}
+
+/// Runs the threshold sweep `grid` (see [`ThresholdGrid::of_cases`]) on `backend` in
+/// memory and evaluates it: the library form of `railstab threshold`.
+pub fn run_threshold(backend: &dyn Backend, grid: &CaseGrid) -> anyhow::Result<ThresholdResult> {
+    let checked = ThresholdGrid::of_cases(grid)?;
+    let results = super::map::in_memory(backend, &grid.cases()?)?;
+    Ok(threshold(&checked, &results))
 }
 
 /// The row of one speed from its runs in ascending y0.
