@@ -126,13 +126,11 @@ fn conicity(extra: &[&str]) -> f64 {
 
 #[test]
 fn conicity_offers_the_elastic_contact() {
-    let rigid = conicity(&["--amplitude", "0.001"]);
+    // The two contacts' conicities themselves: tests/geometry.rs.
     let elastic = conicity(&["--amplitude", "0.001", "--contact", "elastic"]);
-    // The rigid centre jump doubles the small-amplitude conicity.
-    assert!(
-        rigid > 0.3 && elastic > 0.1 && elastic < 0.25,
-        "{rigid} {elastic}"
-    );
+    assert!(elastic.is_finite() && elastic > 0.0, "{elastic}");
+    let bad = railstab(&["conicity", "--contact", "soft"]);
+    assert_eq!(bad.status.code(), Some(2));
 }
 
 /// Numbers of one method's line of `railstab patch`'s table.

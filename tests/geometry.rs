@@ -401,3 +401,51 @@ fn en15302_e3_conicity() {
         );
     }
 }
+
+/// S1002 on UIC60 1:40 as `railstab conicity` places it (HSFV1's layout, roll neglected).
+fn s1002_uic60() -> ContactPair {
+    use railstab::profile::resolve;
+    let layout = TrackLayout {
+        gauge: 1.435,
+        gauge_depth: 0.014,
+        inclination: (1.0f64 / 40.0).atan(),
+        flange_back: 1.360,
+        r0_left: 0.375,
+        r0_right: 0.375,
+        roll: RollModel::Neglected,
+    };
+    let wheel = resolve("s1002", ProfileKind::Wheel).unwrap();
+    let rail = resolve("uic60", ProfileKind::Rail).unwrap();
+    ContactPair::new(&wheel, &rail, layout).unwrap()
+}
+
+#[test]
+fn elastic_contact_halves_the_rigid_small_amplitude_conicity() {
+    use railstab::contact::Material;
+    use railstab::geometry::{ContactTables, ElasticSettings, TableGrid};
+    use railstab::simulate::static_wheel_load;
+    use railstab::vehicle::Vehicle;
+    let pair = s1002_uic60();
+    let (y, dr) = delta_r_function(&pair, 0.015, 5e-5).unwrap();
+    let rigid = equivalent_conicity(&y, &dr, 0.001).unwrap();
+    let vehicle = Vehicle::hsfv1();
+    let c = &vehicle.contact;
+    let settings = ElasticSettings {
+        region: c.patch_region,
+        ..ElasticSettings::new(
+            Material::from_shear_modulus(c.shear_modulus_pa, c.poisson_ratio),
+            static_wheel_load(&vehicle),
+        )
+    };
+    let grid = TableGrid::symmetric(0.015, 5e-5, 0.0, 1);
+    let (y, dr) = ContactTables::build_elastic(&pair, &grid, &settings)
+        .unwrap()
+        .elastic_delta_r_curve()
+        .unwrap();
+    let elastic = equivalent_conicity(&y, &dr, 0.001).unwrap();
+    // The rigid centre jump doubles the small-amplitude conicity.
+    assert!(
+        rigid > 0.3 && elastic > 0.1 && elastic < 0.25,
+        "{rigid} {elastic}"
+    );
+}
