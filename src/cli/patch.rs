@@ -10,6 +10,7 @@ use crate::error::InputError;
 use crate::geometry::elastic::WheelPose;
 use crate::geometry::patch::{patch_report, PatchMeasures, PatchReport, EXACT_LABEL};
 use crate::geometry::{RollModel, WheelSide};
+use crate::report::patch::{csv, sweep_csv};
 use crate::report::{svg, Panel, Series, Style};
 use clap::{Args, ValueEnum};
 use std::fmt::Write as _;
@@ -104,7 +105,7 @@ pub fn run(args: &PatchArgs) -> anyhow::Result<()> {
         many => (sweep_csv(many), sweep_panels(many)),
     };
     if let Some(path) = &args.output {
-        std::fs::write(path, text).map_err(|e| InputError::io(path, e))?;
+        crate::report::writer::write_text(path, &text)?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
@@ -161,29 +162,6 @@ pub fn summary(report: &PatchReport, title: &str) -> String {
     out
 }
 
-/// The CSV: one row per strip.
-pub fn csv(report: &PatchReport) -> String {
-    let mut out = String::from("s_m,width_m,gap_m,cos_angle");
-    for (label, _) in report.views() {
-        let name = label.replace([' ', '-'], "_");
-        let _ = write!(out, ",half_length_{name}_m,load_{name}_n");
-    }
-    out.push('\n');
-    for (k, strip) in report.strips.iter().enumerate() {
-        let gap = if strip.gap.is_finite() {
-            format!("{}", strip.gap)
-        } else {
-            String::new()
-        };
-        let _ = write!(out, "{},{},{gap},{}", strip.s, strip.width, strip.cos_angle);
-        for (_, view) in report.views() {
-            let _ = write!(out, ",{},{}", view.half_length[k], view.load[k]);
-        }
-        out.push('\n');
-    }
-    out
-}
-
 /// Two panels: the outlines (± half-length against the position across) and the load per
 /// mm across, one series per method, over the loaded strips.
 fn outline_panels(report: &PatchReport) -> Vec<Panel> {
@@ -220,29 +198,6 @@ fn outline_panels(report: &PatchReport) -> Vec<Panel> {
         loads = loads.with(Series::new(label, per_mm, style));
     }
     vec![outline, loads]
-}
-
-/// A sweep's CSV: one row per shift and method; the exact solution's columns empty where
-/// there is none.
-pub fn sweep_csv(reports: &[(f64, PatchReport)]) -> String {
-    let mut out = String::from(
-        "y_rel_m,method,approach_m,patches,area_m2,semi_a_m,semi_b_m,load_centre_m,\
-         normal_force_n,load_difference_to_exact\n",
-    );
-    for (y, report) in reports {
-        for (label, view) in report.views() {
-            let m = view.measures(&report.strips);
-            let difference = report
-                .load_difference_to_exact(view)
-                .map_or(String::new(), |d| d.to_string());
-            let _ = writeln!(
-                out,
-                "{y},{label},{},{},{},{},{},{},{},{difference}",
-                m.approach, view.patches, m.area, m.semi_a, m.semi_b, m.centre, m.normal_force
-            );
-        }
-    }
-    out
 }
 
 /// A sweep's panels: approach, area, semi-axes and load centre (relative to the exact
