@@ -5,7 +5,11 @@
 // and the coarse march cell by cell; a GPU thread marches each strip to its end, its fine
 // and coarse cells interleaved in the same order, which is the same arithmetic; the strip
 // contributions are then added in the CPU's order.
-// Host wrapper: the probe `probe_creep` (src/ensemble/gpu/probe.rs); the model calls it.
+// Host wrapper: the probe `probe_creep` (src/gpu/probe.rs); the model calls it. The
+// constants shared with src/contact/simplified.rs (`FS_STRIPS`, `FS_COARSE_CELLS`,
+// `FS_FINE_CELLS`, their inverses `FS_COARSE_INV`/`FS_FINE_INV`, `FS_MIN_SEMI_AXIS`,
+// `FS_SLOPE_CAP`, `FS_SHAPE_SAMPLES`) come from the generated prelude (src/gpu/prelude.rs);
+// the structs here never cross a buffer.
 
 struct Patch {
     a: f32,
@@ -20,14 +24,6 @@ struct Patch {
 // Smallest normal f32 (`f32::MIN_POSITIVE`).
 const FS_TINY: f32 = 1.17549435e-38;
 const FS_PI: f32 = 3.141592653589793;
-const FS_MIN_SEMI_AXIS: f32 = 1e-9;
-const FS_SLOPE_CAP: f32 = 1e5;
-const FS_STRIPS: u32 = 8u;
-const FS_COARSE_CELLS: u32 = 10u;
-const FS_FINE_CELLS: u32 = 20u;
-// 1/n of both marches: abstract floats rounded to f32, as the CPU's `cells` forms them.
-const FS_COARSE_INV: f32 = 1.0 / 10.0;
-const FS_FINE_INV: f32 = 1.0 / 20.0;
 
 // Gauss-Legendre weights of the 4-point strip rule (A&S table 25.4).
 const FS_STRIP_WEIGHTS = array<f32, 4>(
@@ -92,8 +88,6 @@ struct FsStrip {
 // The shape of a non-elliptic patch (`PatchShape`): paraboloid weight, bound per unit
 // half-length, offset of the band's middle, and the strip half-length and own-creepage
 // samples at t_k = -1 + k / 8.
-const FS_SHAPE_SAMPLES: u32 = 17u;
-
 struct PatchShape {
     paraboloid: f32,
     bound: f32,

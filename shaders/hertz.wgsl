@@ -1,6 +1,6 @@
 // hertz.wgsl: the Hertz normal load from the normal approach (the mirror of
 // `contact::load_from_approach`), and the cube root of a load (for the semi-axes
-// a, b ∝ N^{1/3}). Host wrapper: src/ensemble/gpu/model.rs (it has no buffers of its own).
+// a, b ∝ N^{1/3}). Host wrapper: src/gpu (model.wgsl's `Params`) (it has no buffers of its own).
 
 // N = (δ / c_δ)^{3/2}, zero for δ <= 0 (wheel lift).
 fn load_from_approach(coeff_delta: f32, delta: f32) -> f32 {

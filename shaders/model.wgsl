@@ -1,42 +1,10 @@
 // model.wgsl: the right-hand side of the 21-DOF vehicle-track model in f32, the twin of
 // `Model::rhs` (src/model/forces.rs): same DOF layout (see src/model/mod.rs), same
 // operations in the same order. Uses table.wgsl, hertz.wgsl and fastsim.wgsl.
-// Host wrapper: src/ensemble/gpu/model.rs (`GpuParams` mirrors `Params` field for field).
-
-const N_DOF: u32 = 21u;
-const N_STATE: u32 = 42u;
-alias State = array<f32, 42>;
-
-struct Params {
-    speed: f32,
-    spin: f32,
-    curvature: f32,
-    frame_yaw_rate: f32,
-    lateral_acceleration: f32,
-    normal_acceleration: f32,
-    body_mass: f32,
-    body_roll_inertia: f32,
-    body_pitch_inertia: f32,
-    body_yaw_inertia: f32,
-    body_height: f32,
-    wheelset_mass: f32,
-    wheelset_roll_inertia: f32,
-    wheelset_spin_inertia: f32,
-    wheelset_yaw_inertia: f32,
-    r0: f32,
-    semi_wheelbase: f32,
-    spring_semi_spacing: f32,
-    k_primary: array<f32, 3>,
-    c_primary: array<f32, 3>,
-    rail_mass: f32,
-    rail_stiffness: f32,
-    rail_damping: f32,
-    track_lateral_mass: f32,
-    track_lateral_stiffness: f32,
-    track_lateral_damping: f32,
-    friction: f32,
-    shear_modulus: f32,
-}
+// The structs and constants shared with the host (`Params`, `State`, `N_DOF`, `N_STATE`, the
+// DOF offsets `BODY_*`, `WHEELSET_*`, `WS_*`, `TRACK_LATERAL_0`, `RAIL_VERTICAL_0`) come from
+// the generated prelude (src/gpu/prelude.rs): `Params` is `model::Params<f32>`
+// (src/model/params.rs).
 
 // Contact of one wheel: normal force, force on the wheel in the track frame, angle.
 struct WheelForce {
@@ -80,16 +48,16 @@ fn wheel_force(p: Params, e: WheelEntry, sample: TableSample, sigma: f32, rail_z
 }
 
 fn wheelset_contact(p: Params, i: u32, x: ptr<function, State>) -> WheelsetContact {
-    let w = 5u + 5u * i;
+    let w = WHEELSET_0 + WHEELSET_STRIDE * i;
     let x_dot = (*x)[N_DOF + w];
-    let y = (*x)[w + 1u];
-    let y_dot = (*x)[N_DOF + w + 1u];
-    let z = (*x)[w + 2u];
-    let roll = (*x)[w + 3u];
-    let roll_dot = (*x)[N_DOF + w + 3u];
-    let yaw = (*x)[w + 4u];
-    let yaw_dot = (*x)[N_DOF + w + 4u];
-    let track = 15u + i;
+    let y = (*x)[w + WS_Y];
+    let y_dot = (*x)[N_DOF + w + WS_Y];
+    let z = (*x)[w + WS_Z];
+    let roll = (*x)[w + WS_ROLL];
+    let roll_dot = (*x)[N_DOF + w + WS_ROLL];
+    let yaw = (*x)[w + WS_YAW];
+    let yaw_dot = (*x)[N_DOF + w + WS_YAW];
+    let track = TRACK_LATERAL_0 + i;
     let y_rel = y - (*x)[track];
     let y_rel_dot = y_dot - (*x)[N_DOF + track];
     let sample = table_sample(y_rel, yaw);
@@ -100,7 +68,7 @@ fn wheelset_contact(p: Params, i: u32, x: ptr<function, State>) -> WheelsetConta
     for (var j = 0u; j < 2u; j++) {
         let e = sample.wheels[j];
         let sigma = side_sign(j);
-        let rail_z = (*x)[17u + 2u * i + j];
+        let rail_z = (*x)[RAIL_VERTICAL_0 + 2u * i + j];
         let r = wheel_force(p, e, sample, sigma, rail_z, z, roll, x_dot, yaw, yaw_dot,
                             y_rel_dot, roll_dot);
         let normal = r.x;
@@ -122,19 +90,19 @@ fn wheelset_contact(p: Params, i: u32, x: ptr<function, State>) -> WheelsetConta
 fn axlebox_force(p: Params, x: ptr<function, State>, w: u32, xi: f32, alpha: f32,
                  sb: f32) -> vec3<f32> {
     let h = p.body_height;
-    let body_yaw_rel = (*x)[4] - alpha;
-    let db0 = -h * (*x)[3] - sb * body_yaw_rel;
-    let db1 = (*x)[0] + xi * (*x)[4] + h * (*x)[2] - 0.5 * p.curvature * xi * xi;
-    let db2 = (*x)[1] + sb * (*x)[2] - xi * (*x)[3];
-    let vb0 = -h * (*x)[N_DOF + 3u] - sb * (*x)[N_DOF + 4u];
-    let vb1 = (*x)[N_DOF] + xi * (*x)[N_DOF + 4u] + h * (*x)[N_DOF + 2u];
-    let vb2 = (*x)[N_DOF + 1u] + sb * (*x)[N_DOF + 2u] - xi * (*x)[N_DOF + 3u];
-    let dw0 = (*x)[w] - sb * (*x)[w + 4u];
-    let dw1 = (*x)[w + 1u];
-    let dw2 = (*x)[w + 2u] + sb * (*x)[w + 3u];
-    let vw0 = (*x)[N_DOF + w] - sb * (*x)[N_DOF + w + 4u];
-    let vw1 = (*x)[N_DOF + w + 1u];
-    let vw2 = (*x)[N_DOF + w + 2u] + sb * (*x)[N_DOF + w + 3u];
+    let body_yaw_rel = (*x)[BODY_YAW] - alpha;
+    let db0 = -h * (*x)[BODY_PITCH] - sb * body_yaw_rel;
+    let db1 = (*x)[BODY_Y] + xi * (*x)[BODY_YAW] + h * (*x)[BODY_ROLL] - 0.5 * p.curvature * xi * xi;
+    let db2 = (*x)[BODY_Z] + sb * (*x)[BODY_ROLL] - xi * (*x)[BODY_PITCH];
+    let vb0 = -h * (*x)[N_DOF + BODY_PITCH] - sb * (*x)[N_DOF + BODY_YAW];
+    let vb1 = (*x)[N_DOF + BODY_Y] + xi * (*x)[N_DOF + BODY_YAW] + h * (*x)[N_DOF + BODY_ROLL];
+    let vb2 = (*x)[N_DOF + BODY_Z] + sb * (*x)[N_DOF + BODY_ROLL] - xi * (*x)[N_DOF + BODY_PITCH];
+    let dw0 = (*x)[w] - sb * (*x)[w + WS_YAW];
+    let dw1 = (*x)[w + WS_Y];
+    let dw2 = (*x)[w + WS_Z] + sb * (*x)[w + WS_ROLL];
+    let vw0 = (*x)[N_DOF + w] - sb * (*x)[N_DOF + w + WS_YAW];
+    let vw1 = (*x)[N_DOF + w + WS_Y];
+    let vw2 = (*x)[N_DOF + w + WS_Z] + sb * (*x)[N_DOF + w + WS_ROLL];
     return vec3<f32>(
         p.k_primary[0] * (db0 - dw0) + p.c_primary[0] * (vb0 - vw0),
         p.k_primary[1] * (db1 - dw1) + p.c_primary[1] * (vb1 - vw1),
@@ -150,7 +118,7 @@ fn model_rhs(p: Params, x: ptr<function, State>) -> State {
     var body_force = vec3<f32>(0.0);
     var body_moment = vec3<f32>(0.0);
     for (var i = 0u; i < 2u; i++) {
-        let w = 5u + 5u * i;
+        let w = WHEELSET_0 + WHEELSET_STRIDE * i;
         let xi = select(-p.semi_wheelbase, p.semi_wheelbase, i == 0u);
         let alpha = p.curvature * xi;
         var ws_force = vec3<f32>(0.0);
@@ -178,23 +146,23 @@ fn model_rhs(p: Params, x: ptr<function, State>) -> State {
         let omega = p.frame_yaw_rate;
         let gyro = p.wheelset_spin_inertia * p.spin;
         let v_x = (*x)[N_DOF + w];
-        let v_y = (*x)[N_DOF + w + 1u];
+        let v_y = (*x)[N_DOF + w + WS_Y];
         dx[N_DOF + w] = (ws_force.x + contact.force.x + 2.0 * m * omega * v_y) / m;
-        dx[N_DOF + w + 1u] = (ws_force.y + contact.force.y + m * p.lateral_acceleration
-            - 2.0 * m * omega * v_x + m * omega * omega * (*x)[w + 1u]) / m;
-        dx[N_DOF + w + 2u] = (ws_force.z + contact.force.z - m * p.normal_acceleration) / m;
-        dx[N_DOF + w + 3u] = (ws_roll + contact.roll_moment
-            + gyro * ((*x)[N_DOF + w + 4u] + omega)) / p.wheelset_roll_inertia;
-        dx[N_DOF + w + 4u] = (ws_yaw + contact.yaw_moment - gyro * (*x)[N_DOF + w + 3u])
+        dx[N_DOF + w + WS_Y] = (ws_force.y + contact.force.y + m * p.lateral_acceleration
+            - 2.0 * m * omega * v_x + m * omega * omega * (*x)[w + WS_Y]) / m;
+        dx[N_DOF + w + WS_Z] = (ws_force.z + contact.force.z - m * p.normal_acceleration) / m;
+        dx[N_DOF + w + WS_ROLL] = (ws_roll + contact.roll_moment
+            + gyro * ((*x)[N_DOF + w + WS_YAW] + omega)) / p.wheelset_roll_inertia;
+        dx[N_DOF + w + WS_YAW] = (ws_yaw + contact.yaw_moment - gyro * (*x)[N_DOF + w + WS_ROLL])
             / p.wheelset_yaw_inertia;
         // Track: the lateral mass takes both wheels' lateral forces, each rail mass its
         // wheel's vertical force.
-        let t = 15u + i;
+        let t = TRACK_LATERAL_0 + i;
         let lateral_load = contact.wheels[0].fy + contact.wheels[1].fy;
         dx[N_DOF + t] = (-p.track_lateral_stiffness * (*x)[t]
             - p.track_lateral_damping * (*x)[N_DOF + t] - lateral_load) / p.track_lateral_mass;
         for (var j = 0u; j < 2u; j++) {
-            let r = 17u + 2u * i + j;
+            let r = RAIL_VERTICAL_0 + 2u * i + j;
             dx[N_DOF + r] = (-p.rail_stiffness * (*x)[r] - p.rail_damping * (*x)[N_DOF + r]
                 - contact.wheels[j].fz) / p.rail_mass;
         }
@@ -202,10 +170,10 @@ fn model_rhs(p: Params, x: ptr<function, State>) -> State {
     let mb = p.body_mass;
     let weight_moment = mb * p.normal_acceleration * p.body_height;
     let fyr = p.frame_yaw_rate;
-    dx[N_DOF] = (body_force.y + mb * p.lateral_acceleration + mb * fyr * fyr * (*x)[0]) / mb;
-    dx[N_DOF + 1u] = (body_force.z - mb * p.normal_acceleration) / mb;
-    dx[N_DOF + 2u] = (body_moment.x + weight_moment * (*x)[2]) / p.body_roll_inertia;
-    dx[N_DOF + 3u] = (body_moment.y + weight_moment * (*x)[3]) / p.body_pitch_inertia;
-    dx[N_DOF + 4u] = body_moment.z / p.body_yaw_inertia;
+    dx[N_DOF + BODY_Y] = (body_force.y + mb * p.lateral_acceleration + mb * fyr * fyr * (*x)[BODY_Y]) / mb;
+    dx[N_DOF + BODY_Z] = (body_force.z - mb * p.normal_acceleration) / mb;
+    dx[N_DOF + BODY_ROLL] = (body_moment.x + weight_moment * (*x)[BODY_ROLL]) / p.body_roll_inertia;
+    dx[N_DOF + BODY_PITCH] = (body_moment.y + weight_moment * (*x)[BODY_PITCH]) / p.body_pitch_inertia;
+    dx[N_DOF + BODY_YAW] = body_moment.z / p.body_yaw_inertia;
     return dx;
 }

@@ -5,83 +5,19 @@
 // on a steady cycle), the twin of `analysis::SettleDetector` (src/analysis/settle.rs). The
 // host starts every record (tail start; tail, run and window ranges at -/+ f32::MAX
 // standing for -/+ infinity) and classifies it on the CPU.
-// Host wrapper: src/ensemble/gpu/peaks.rs (`GpuTracker`, `GpuSettle`, the same layout).
+// Host wrapper: src/gpu/peaks.rs. Its structs (`Tracker` = `GpuTracker`, `Settle` =
+// `GpuSettle`, `SettleCriterion` = `GpuSettleCriterion`) and the constants `PEAK_CAPACITY`,
+// `F32_MAX` and `CYCLE_*` (src/classify/settle.rs) come from the generated prelude
+// (src/gpu/prelude.rs). The settle test (`Settle`, `SettleDetector`): ranges of consecutive
+// windows of `window` samples; settled when, after two complete windows, the last one's
+// range is below the tolerance and at most `ratio` times the one before (or at most
+// `floor`); `steady` counts the windows in a row whose max and min equal the window
+// before's; `on_cycle` is 1 when the run stopped on a steady cycle. Window 0 never settles.
 
-const PEAK_CAPACITY: u32 = 16u;
-const F32_MAX: f32 = 3.40282347e38;
-// The steady-cycle thresholds (`CYCLE_STEADY_REL`, `CYCLE_STEADY_ABS_M`,
-// `CYCLE_RESTART_WINDOWS`, `CYCLE_STOP_WINDOWS`).
-const CYCLE_STEADY_REL: f32 = 1e-3;
-const CYCLE_STEADY_ABS: f32 = 1e-8;
-const CYCLE_RESTART_WINDOWS: u32 = 2u;
-const CYCLE_STOP_WINDOWS: u32 = 4u;
 // What one sample did to the settle test (`SettleStep`).
 const SETTLE_SAMPLED: u32 = 0u;
 const SETTLE_WINDOW_ENDED: u32 = 1u;
 const SETTLE_SETTLED: u32 = 2u;
-
-// The settle test of one run (`SettleDetector`): ranges of consecutive windows of
-// `window` samples; settled when, after two complete windows, the last one's range is below
-// the tolerance and at most `ratio` times the one before (or at most `floor`); `steady`
-// counts the windows in a row whose max and min equal the window before's; `on_cycle` is 1
-// when the run stopped on a steady cycle.
-struct Settle {
-    in_window: u32,
-    windows: u32,
-    window_min: f32,
-    window_max: f32,
-    previous_range: f32,
-    last_min: f32,
-    last_max: f32,
-    steady: u32,
-    settled: u32,
-    settled_at: f32,
-    on_cycle: u32,
-}
-
-// The thresholds of the settle test (`SettleCriterion`); window 0 never settles.
-struct SettleCriterion {
-    window: u32,
-    tolerance: f32,
-    ratio: f32,
-    floor: f32,
-}
-
-struct Tracker {
-    tail_start: f32,
-    samples: u32,
-    tail_samples: u32,
-    direction: i32,
-    has_next: u32,
-    prev_d: f32,
-    prev_y: f32,
-    extreme_d: f32,
-    extreme_y: f32,
-    before_d: f32,
-    before_y: f32,
-    after_d: f32,
-    after_y: f32,
-    max_y: array<f32, 16>,
-    max_d: array<f32, 16>,
-    max_count: u32,
-    min_y: array<f32, 16>,
-    min_d: array<f32, 16>,
-    min_count: u32,
-    first_peak_is_max: u32,
-    tail_max: f32,
-    tail_min: f32,
-    run_max: f32,
-    run_min: f32,
-    tail_first_slope: f32,
-    last_slope: f32,
-    last_distance: f32,
-    last_y: f32,
-    non_finite: u32,
-    non_finite_at: f32,
-    unbounded_reason: u32,
-    unbounded_at: f32,
-    settle: Settle,
-}
 
 // WGSL has no isFinite: exponent bits all ones means infinite or NaN.
 fn is_finite_f32(v: f32) -> bool {

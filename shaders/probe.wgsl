@@ -1,13 +1,14 @@
 // probe.wgsl: test entry points (not part of the batch module): the model's right-hand
 // side for N states, the FASTSIM kernel for N (patch, creepage) inputs, and the peak record
 // with its settle test on one given signal, to compare the WGSL stages with their Rust twins. Appended to the batch module (it reads `cases[0]`).
-// Host wrapper: src/ensemble/gpu/probe.rs.
+// Host wrapper: src/gpu/probe.rs; shared structs and constants from the generated prelude
+// (src/gpu/prelude.rs).
 
 @group(0) @binding(6) var<storage, read> probe_in: array<f32>;
 @group(0) @binding(7) var<storage, read_write> probe_out: array<f32>;
 
 // probe_in: N states of 42 floats; probe_out: N derivatives. Model parameters: cases[0].
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP_SIZE)
 fn probe_rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
     let n = arrayLength(&probe_out) / N_STATE;
     if (gid.x >= n) {
@@ -27,7 +28,7 @@ fn probe_rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
 // probe_in: N records of 49 floats (a, b, mu_n, g, c11, c22, c23, xi, eta, phi, pad, pad,
 // then the shape: paraboloid, bound, offset, 17 length and 17 own-creepage samples);
 // probe_out: N records (fx, fy, mz, pad).
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP_SIZE)
 fn probe_creep(@builtin(global_invocation_id) gid: vec3<u32>) {
     let n = arrayLength(&probe_out) / 4u;
     if (gid.x >= n) {

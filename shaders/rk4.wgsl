@@ -2,7 +2,7 @@
 // (src/integrate/rk4.rs): h/2 = h * 0.5 and h/6 = h / 6 formed once, stages
 // x + (h/2) k1, x + (h/2) k2, x + h k3, and x += (h/6) (k1 + 2 (k2 + k3) + k4).
 // k2 + k3 is formed in place in k2 to keep one array fewer. Uses model.wgsl.
-// Host wrapper: src/ensemble/gpu/run.rs (the step has no buffers of its own).
+// Host wrapper: src/gpu/run.rs (the step has no buffers of its own).
 
 fn rk4_step(p: Params, x: ptr<function, State>, h: f32) {
     let half_h = h * 0.5;

@@ -11,69 +11,10 @@
 // a sample of its leading wheelset every `series_every` steps into its own slot range of
 // `series`. A diverging case only ever writes its own slots.
 // Uses rk4.wgsl and peaks.wgsl.
-// Host wrapper: src/ensemble/gpu/run.rs (`GpuCase`, `GpuState`, `GpuControl`).
-
-const STATUS_RUNNING: u32 = 0u;
-const STATUS_FINISHED: u32 = 1u;
-const STATUS_STOPPED: u32 = 2u;
-const STATUS_SETTLED: u32 = 3u;
-
-const REASON_TABLE_RANGE: u32 = 1u;
-const REASON_YAW_LIMIT: u32 = 2u;
-const REASON_FLANGE_CLIMB: u32 = 3u;
-const REASON_NON_FINITE: u32 = 4u;
-
-// Contact angle beyond which a wheel counts as flanging for Nadal's criterion [rad].
-const FLANGE_ANGLE: f32 = 0.8;
-
-// Nadal's limit must hold for this distance before the run stops [m].
-const CLIMB_DISTANCE_M: f32 = 2.0;
-
-struct CaseParams {
-    model: Params,
-    total_steps: u32,
-    sample_every: u32,
-    dt: f32,
-    // Distance per step, v dt [m].
-    ds: f32,
-    // Planned start of the classified tail [m] (the record holds the current one).
-    tail_start: f32,
-    min_swing: f32,
-    y_limit: f32,
-    yaw_limit: f32,
-    settle: SettleCriterion,
-    // Steps between series samples (0: no series), first slot and slots in `series`.
-    series_every: u32,
-    series_base: u32,
-    series_slots: u32,
-    _pad: u32,
-}
-
-struct CaseState {
-    x: State,
-    step: u32,
-    status: u32,
-    climbing: u32,
-    climbing_since: f32,
-    series_len: u32,
-    _pad1: u32,
-}
-
-// One series sample: the step and y_lw, dy_lw/dt, yaw_lw, y_tw, yaw_tw, and the track's
-// lateral displacements under both wheelsets (`SERIES_STATE_INDICES` in
-// src/ensemble/series.rs).
-struct SeriesSample {
-    step: u32,
-    values: array<f32, 7>,
-}
-
-struct Control {
-    case_count: u32,
-    steps_per_dispatch: u32,
-    // Invocations per row of workgroups (the grid's x extent times the workgroup size).
-    row_stride: u32,
-    _pad: u32,
-}
+// Host wrapper: src/gpu/run.rs. Its structs (`CaseParams` = `GpuCase`, `CaseState` =
+// `GpuState`, `SeriesSample` = `GpuSeriesSample`, `Control` = `GpuControl`) and constants
+// (`STATUS_*`, `REASON_*`, `FLANGE_ANGLE`, `CLIMB_DISTANCE_M`, `SERIES_*`,
+// `WORKGROUP_SIZE`, the DOF offsets) come from the generated prelude (src/gpu/prelude.rs).
 
 @group(0) @binding(2) var<storage, read> cases: array<CaseParams>;
 @group(0) @binding(3) var<storage, read_write> states: array<CaseState>;
@@ -92,8 +33,12 @@ fn record_series(c: CaseParams, st: ptr<function, CaseState>, step: u32,
         || (*st).series_len >= c.series_slots) {
         return;
     }
-    let values = array<f32, 7>((*x)[6], (*x)[27], (*x)[9], (*x)[11], (*x)[14], (*x)[15],
-                               (*x)[16]);
+    // The state indices of `SERIES_STATE_INDICES` (src/simulate/batch.rs), in order (the
+    // array's type inferred: naga takes `array<f32, SERIES_VALUES>` for another type than
+    // the generated field's).
+    let values = array((*x)[SERIES_STATE_0], (*x)[SERIES_STATE_1],
+        (*x)[SERIES_STATE_2], (*x)[SERIES_STATE_3], (*x)[SERIES_STATE_4],
+        (*x)[SERIES_STATE_5], (*x)[SERIES_STATE_6]);
     series[c.series_base + (*st).series_len] = SeriesSample(step, values);
     (*st).series_len = (*st).series_len + 1u;
 }
@@ -116,18 +61,18 @@ fn wheel_climbs(w: WheelForce, sigma: f32, mu: f32) -> bool {
         && y_out / q > (tan_angle - mu) / (1.0 + mu * tan_angle);
 }
 
-// The stop criteria (`unbounded` in simulate.rs); 0 while the run may go on.
+// The stop criteria (`unbounded` in simulate.rs); REASON_NONE while the run may go on.
 fn stop_reason(c: CaseParams, x: ptr<function, State>, s: f32,
                st: ptr<function, CaseState>) -> u32 {
     if (!state_is_finite(x)) {
         return REASON_NON_FINITE;
     }
     for (var i = 0u; i < 2u; i++) {
-        let w = 5u + 5u * i;
-        if (abs((*x)[w + 1u] - (*x)[15u + i]) > c.y_limit) {
+        let w = WHEELSET_0 + WHEELSET_STRIDE * i;
+        if (abs((*x)[w + WS_Y] - (*x)[TRACK_LATERAL_0 + i]) > c.y_limit) {
             return REASON_TABLE_RANGE;
         }
-        if (abs((*x)[w + 4u]) > c.yaw_limit) {
+        if (abs((*x)[w + WS_YAW]) > c.yaw_limit) {
             return REASON_YAW_LIMIT;
         }
     }
@@ -135,8 +80,8 @@ fn stop_reason(c: CaseParams, x: ptr<function, State>, s: f32,
     // the table gives without them.
     var flanging = false;
     for (var i = 0u; i < 2u; i++) {
-        let w = 5u + 5u * i;
-        let sample = table_sample((*x)[w + 1u] - (*x)[15u + i], (*x)[w + 4u]);
+        let w = WHEELSET_0 + WHEELSET_STRIDE * i;
+        let sample = table_sample((*x)[w + WS_Y] - (*x)[TRACK_LATERAL_0 + i], (*x)[w + WS_YAW]);
         flanging = flanging || sample.wheels[0].contact_angle > FLANGE_ANGLE
             || sample.wheels[1].contact_angle > FLANGE_ANGLE;
     }
@@ -154,10 +99,10 @@ fn stop_reason(c: CaseParams, x: ptr<function, State>, s: f32,
     } else if (s - (*st).climbing_since > CLIMB_DISTANCE_M) {
         return REASON_FLANGE_CLIMB;
     }
-    return 0u;
+    return REASON_NONE;
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP_SIZE)
 fn run_cases(@builtin(global_invocation_id) gid: vec3<u32>) {
     let index = gid.x + gid.y * control.row_stride;
     if (index >= control.case_count) {
@@ -174,16 +119,16 @@ fn run_cases(@builtin(global_invocation_id) gid: vec3<u32>) {
         let step = st.step;
         if (step % c.sample_every == 0u) {
             let s = f32(step) * c.ds;
-            tracker_push(&tr, s, x[6], c.min_swing);
+            tracker_push(&tr, s, x[WHEELSET_0 + WS_Y], c.min_swing);
             let reason = stop_reason(c, &x, s, &st);
-            if (reason != 0u) {
+            if (reason != REASON_NONE) {
                 tr.unbounded_reason = reason;
                 tr.unbounded_at = s;
                 drop_early_tail(&tr, c.tail_start, s);
                 st.status = STATUS_STOPPED;
                 break;
             }
-            if (settle_sample(&tr, c.tail_start, s, x[6], c.settle)) {
+            if (settle_sample(&tr, c.tail_start, s, x[WHEELSET_0 + WS_Y], c.settle)) {
                 st.status = STATUS_SETTLED;
                 break;
             }

@@ -1,26 +1,13 @@
 // table.wgsl: bilinear lookup of the flat model contact table (the mirror of
-// `ModelTable::sample` in src/model/table.rs). Host wrapper: src/ensemble/gpu/table.rs.
+// `ModelTable::sample` in src/model/table.rs). Host wrapper: src/gpu/table.rs. `TableInfo`
+// (`GpuTableInfo`) and `ENTRY_FIELDS`, `WHEEL_FIELDS`, `SHAPE_BASE` come from the generated
+// prelude (src/gpu/prelude.rs).
 //
 // The table is `ENTRY_FIELDS` f32 per (yaw, y_rel) entry, yaw-major: roll, height shift,
 // then both wheels (rolling radius, contact angle, arm, lead, approach, coeff_a, coeff_b,
 // c11, c22, c23, then the patch shape: paraboloid, bound, offset, 17 length and 17
 // own-creepage samples;
 // `PatchShape` of fastsim.wgsl, the stage before this one).
-
-const ENTRY_FIELDS: u32 = 96u;
-const WHEEL_FIELDS: u32 = 47u;
-const SHAPE_BASE: u32 = 10u;
-
-struct TableInfo {
-    y_min: f32,
-    y_step: f32,
-    yaw_min: f32,
-    yaw_step: f32,
-    y_count: u32,
-    yaw_count: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
 
 @group(0) @binding(0) var<storage, read> table_data: array<f32>;
 @group(0) @binding(1) var<uniform> table_info: TableInfo;

@@ -19,6 +19,7 @@ pub mod report;
 pub mod simulate;
 pub mod track;
 pub mod vehicle;
+pub mod wgsl;
 
 pub use error::InputError;
 pub use real::Real;

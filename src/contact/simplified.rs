@@ -463,7 +463,7 @@ fn split_point<R: Real>(num: R, den: R, half: R) -> R {
 /// adhesion zone (relative length ~ 1/that) is far below any cell, so the three slope
 /// coefficients are scaled down together (direction kept), which keeps every intermediate
 /// finite in f32.
-const SLOPE_CAP: f64 = 1e5;
+pub const SLOPE_CAP: f64 = 1e5;
 
 /// The per-call constants in dimensionless form: lengths in units of `a` (along x) and `b`
 /// (along y), tractions in units of `unit` (the peak bound `2 mu N / (pi a b)`, floored).

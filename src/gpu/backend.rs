@@ -217,7 +217,7 @@ impl GpuBackend {
         Ok(Ready {
             index,
             case: GpuCase {
-                model: (&model.params).into(),
+                model: model.params,
                 total_steps: plan.steps as u32,
                 sample_every: plan.sample_every.min(u32::MAX as u64) as u32,
                 dt: run.dt_s as f32,

@@ -8,17 +8,19 @@ use crate::classify::{
     PeakRing, PeakTracker, SettleCriterion, SettleDetector, Unbounded, UnboundedReason,
     PEAK_CAPACITY,
 };
-use bytemuck::{Pod, Zeroable};
+use crate::wgsl::wgsl_struct;
+use bytemuck::Zeroable;
 
-/// Mirror of WGSL `SettleCriterion` (peaks.wgsl): [`SettleCriterion`] in f32.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct GpuSettleCriterion {
+wgsl_struct! {
+/// WGSL `SettleCriterion` (peaks.wgsl): [`SettleCriterion`] in f32.
+#[derive(Debug, PartialEq)]
+pub struct GpuSettleCriterion => SettleCriterion {
     /// Samples per window; 0 never settles.
     pub window: u32,
     pub tolerance: f32,
     pub ratio: f32,
     pub floor: f32,
+}
 }
 const _: () = assert!(std::mem::size_of::<GpuSettleCriterion>() == 4 * 4);
 
@@ -44,10 +46,10 @@ impl GpuSettleCriterion {
     }
 }
 
-/// Mirror of WGSL `Settle` (peaks.wgsl): the fields of [`SettleDetector`].
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct GpuSettle {
+wgsl_struct! {
+/// WGSL `Settle` (peaks.wgsl): the fields of [`SettleDetector`].
+#[derive(Debug, PartialEq)]
+pub struct GpuSettle => Settle {
     pub in_window: u32,
     pub windows: u32,
     pub window_min: f32,
@@ -59,6 +61,7 @@ pub struct GpuSettle {
     pub settled: u32,
     pub settled_at: f32,
     pub on_cycle: u32,
+}
 }
 const _: () = assert!(std::mem::size_of::<GpuSettle>() == 11 * 4);
 
@@ -89,10 +92,10 @@ fn infinite(v: f32) -> f32 {
     }
 }
 
-/// Mirror of WGSL `Tracker` (peaks.wgsl), field for field.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct GpuTracker {
+wgsl_struct! {
+/// WGSL `Tracker` (peaks.wgsl).
+#[derive(Debug, PartialEq)]
+pub struct GpuTracker => Tracker {
     /// Start of the classified tail [m] (moved by the steady-cycle test).
     pub tail_start: f32,
     pub samples: u32,
@@ -128,15 +131,24 @@ pub struct GpuTracker {
     pub unbounded_at: f32,
     pub settle: GpuSettle,
 }
+}
 const _: () = assert!(std::mem::size_of::<GpuTracker>() == 103 * 4);
 
-/// Stop reasons as run.wgsl numbers them (0: none).
+/// Stop reasons as run.wgsl numbers them in `Tracker::unbounded_reason` (0: none; WGSL
+/// constants of the same names).
+pub const REASON_NONE: u32 = 0;
+pub const REASON_TABLE_RANGE: u32 = 1;
+pub const REASON_YAW_LIMIT: u32 = 2;
+pub const REASON_FLANGE_CLIMB: u32 = 3;
+pub const REASON_NON_FINITE: u32 = 4;
+
+/// The stop reason of a `Tracker::unbounded_reason` code.
 pub fn reason_of(code: u32) -> Option<UnboundedReason> {
     match code {
-        1 => Some(UnboundedReason::TableRangeExceeded),
-        2 => Some(UnboundedReason::YawLimit),
-        3 => Some(UnboundedReason::FlangeClimb),
-        4 => Some(UnboundedReason::NonFinite),
+        REASON_TABLE_RANGE => Some(UnboundedReason::TableRangeExceeded),
+        REASON_YAW_LIMIT => Some(UnboundedReason::YawLimit),
+        REASON_FLANGE_CLIMB => Some(UnboundedReason::FlangeClimb),
+        REASON_NON_FINITE => Some(UnboundedReason::NonFinite),
         _ => None,
     }
 }

@@ -4,7 +4,6 @@
 //! test on a given signal).
 
 use super::context::{GpuContext, GpuError};
-use super::model::GpuParams;
 use super::peaks::{GpuSettleCriterion, GpuTracker};
 use super::run::{compute_pipeline, grid, GpuCase};
 use super::shaders;
@@ -86,7 +85,7 @@ pub fn rhs(
 ) -> Result<Vec<Vec<f32>>, GpuError> {
     let table = GpuTable::upload(ctx, &model.table);
     let case = GpuCase {
-        model: GpuParams::from(&model.params),
+        model: model.params,
         ..GpuCase::zeroed()
     };
     let input: Vec<f32> = states.iter().flat_map(|x| x.iter().copied()).collect();

@@ -6,18 +6,19 @@
 //! ([`GpuSeriesSample`]) when a case of the chunk records a series.
 
 use super::context::{GpuContext, GpuError};
-use super::model::GpuParams;
 use super::peaks::{GpuSettleCriterion, GpuTracker};
 use super::shaders;
 use super::table::GpuTable;
-use crate::model::N_STATE;
-use bytemuck::{Pod, Zeroable};
+use crate::model::{Params, N_STATE};
+use crate::simulate::SERIES_STATE_INDICES;
+use crate::wgsl::wgsl_struct;
+use bytemuck::Zeroable;
 
-/// Mirror of WGSL `CaseParams` (run.wgsl): the model parameters and the run's plan.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct GpuCase {
-    pub model: GpuParams,
+wgsl_struct! {
+/// WGSL `CaseParams` (run.wgsl): the model parameters and the run's plan.
+#[derive(Debug, PartialEq)]
+pub struct GpuCase => CaseParams {
+    pub model: Params<f32>,
     pub total_steps: u32,
     pub sample_every: u32,
     pub dt: f32,
@@ -37,20 +38,21 @@ pub struct GpuCase {
     pub series_slots: u32,
     pub _pad: u32,
 }
+}
 const _: () = assert!(std::mem::size_of::<GpuCase>() == 48 * 4);
 
 /// Case still running, finished its distance, stopped by a stop criterion, or stopped
-/// because it settled.
+/// because it settled (`CaseState::status`; WGSL constants of the same names).
 pub const STATUS_RUNNING: u32 = 0;
 pub const STATUS_FINISHED: u32 = 1;
 pub const STATUS_STOPPED: u32 = 2;
 pub const STATUS_SETTLED: u32 = 3;
 
-/// Mirror of WGSL `CaseState` (run.wgsl).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct GpuState {
-    pub x: [f32; N_STATE],
+wgsl_struct! {
+/// WGSL `CaseState` (run.wgsl).
+#[derive(Debug, PartialEq)]
+pub struct GpuState => CaseState {
+    pub x: [f32; N_STATE] as State,
     /// The next step to take (the CPU loop's `step`).
     pub step: u32,
     pub status: u32,
@@ -60,6 +62,7 @@ pub struct GpuState {
     /// Series samples recorded so far.
     pub series_len: u32,
     pub _pad1: u32,
+}
 }
 const _: () = assert!(std::mem::size_of::<GpuState>() == 48 * 4);
 
@@ -76,25 +79,27 @@ impl GpuState {
     }
 }
 
-/// Mirror of WGSL `SeriesSample` (run.wgsl): one sample of a case's decimated series, the
-/// step it was taken at and the quantities of
-/// [`SERIES_STATE_INDICES`](crate::simulate::SERIES_STATE_INDICES), in order.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct GpuSeriesSample {
+wgsl_struct! {
+/// WGSL `SeriesSample` (run.wgsl): one sample of a case's decimated series, the step it was
+/// taken at and the quantities of [`SERIES_STATE_INDICES`], in order.
+#[derive(Debug, PartialEq)]
+pub struct GpuSeriesSample => SeriesSample {
     pub step: u32,
-    pub values: [f32; 7],
+    pub values: [f32; SERIES_STATE_INDICES.len()],
+}
 }
 const _: () = assert!(std::mem::size_of::<GpuSeriesSample>() == 8 * 4);
 
-/// Mirror of WGSL `Control` (run.wgsl).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct GpuControl {
+wgsl_struct! {
+/// WGSL `Control` (run.wgsl).
+#[derive(Debug, PartialEq)]
+pub struct GpuControl => Control {
     pub case_count: u32,
     pub steps_per_dispatch: u32,
+    /// Invocations per row of workgroups (the grid's x extent times the workgroup size).
     pub row_stride: u32,
     pub _pad: u32,
+}
 }
 const _: () = assert!(std::mem::size_of::<GpuControl>() == 16);
 

@@ -1,11 +1,15 @@
 //! The WGSL sources, embedded in the binary (`include_str!`), and the modules built from
-//! them. WGSL has no `#include`: a module is the concatenation of its stage files in
-//! dependency order ([`STAGES`]: FASTSIM, table lookup, Hertz, model right-hand side, RK4,
-//! peak record, batch driver), each stage using only what the stages before it declare.
+//! them. WGSL has no `#include`: a module is the generated prelude ([`prelude`]: the structs
+//! and constants shared with the host, from their Rust definitions) followed by the stage
+//! files in dependency order ([`STAGES`]: FASTSIM, table lookup, Hertz, model right-hand
+//! side, RK4, peak record, batch driver), each stage using only what the prelude and the
+//! stages before it declare.
 //! [`batch_module`] is the module the backend runs; [`probe_module`] appends the test entry
 //! points of `probe.wgsl`. Bindings (group 0) are numbered across the whole module: 0-1 the
 //! table (table.wgsl), 2-5 the cases, states, records and control (run.wgsl), 6-7 the probe
 //! buffers (probe.wgsl), 8 the count of running cases and 9 the series samples (run.wgsl).
+
+use super::prelude::prelude;
 
 /// One stage file: its name (for messages) and source.
 #[derive(Debug, Clone, Copy)]
@@ -52,9 +56,11 @@ pub const PROBE: Stage = Stage {
     source: include_str!("../../shaders/probe.wgsl"),
 };
 
-/// The first `count` stages concatenated (each prefix is a valid module).
+/// The prelude and `stages` concatenated (the prelude and each prefix of [`STAGES`] is a
+/// valid module).
 pub fn concatenate(stages: &[Stage]) -> String {
-    let mut out = String::new();
+    let mut out = prelude();
+    out.push('\n');
     for stage in stages {
         out.push_str("// ---- ");
         out.push_str(stage.name);
@@ -101,22 +107,5 @@ mod tests {
         }
         validate(PROBE.name, &probe_module());
         assert!(batch_module().contains("fn run_cases"));
-    }
-
-    /// The table layout and the shape size the shaders hard-code are the Rust ones.
-    #[test]
-    fn shader_constants_match_the_rust_layout() {
-        use crate::contact::simplified::SHAPE_SAMPLES;
-        use crate::model::table::{ENTRY_FIELDS, SHAPE_BASE, WHEEL_FIELDS};
-        let module = batch_module();
-        for (name, value) in [
-            ("ENTRY_FIELDS", ENTRY_FIELDS),
-            ("WHEEL_FIELDS", WHEEL_FIELDS),
-            ("SHAPE_BASE", SHAPE_BASE),
-            ("FS_SHAPE_SAMPLES", SHAPE_SAMPLES),
-        ] {
-            let line = format!("const {name}: u32 = {value}u;");
-            assert!(module.contains(&line), "the shaders lack `{line}`");
-        }
     }
 }

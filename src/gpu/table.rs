@@ -3,12 +3,12 @@
 
 use super::context::GpuContext;
 use crate::model::ModelTable;
-use bytemuck::{Pod, Zeroable};
+use crate::wgsl::wgsl_struct;
 
-/// Mirror of WGSL `TableInfo` (table.wgsl), field for field.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct GpuTableInfo {
+wgsl_struct! {
+/// WGSL `TableInfo` (table.wgsl).
+#[derive(Debug, PartialEq)]
+pub struct GpuTableInfo => TableInfo {
     pub y_min: f32,
     pub y_step: f32,
     pub yaw_min: f32,
@@ -17,6 +17,7 @@ pub struct GpuTableInfo {
     pub yaw_count: u32,
     pub _pad0: u32,
     pub _pad1: u32,
+}
 }
 const _: () = assert!(std::mem::size_of::<GpuTableInfo>() == 32);
 

@@ -1,13 +1,17 @@
 //! Model parameters of one case: the vehicle's parameters plus the case's speed and track
-//! quantities, converted once into the float type the model runs in.
+//! quantities, converted once into the float type the model runs in. The one declaration
+//! of these fields: the GPU takes [`Params<f32>`] as it is (`bytemuck::Pod`), and its WGSL
+//! `struct Params` is generated from this declaration ([`wgsl_struct!`]).
 
 use crate::track::TrackCase;
 use crate::vehicle::Vehicle;
+use crate::wgsl::wgsl_struct;
 use crate::Real;
 
+wgsl_struct! {
 /// Everything the right-hand side needs apart from the state and the contact table.
-#[derive(Debug, Clone, Copy)]
-pub struct Params<R: Real> {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Params<R: Real> => Params<f32> {
     /// Running speed V [m/s].
     pub speed: R,
     /// Wheel angular speed V / r0 [rad/s].
@@ -52,6 +56,7 @@ pub struct Params<R: Real> {
     pub friction: R,
     /// Shear modulus G [Pa].
     pub shear_modulus: R,
+}
 }
 
 impl<R: Real> Params<R> {

@@ -155,17 +155,3 @@ pub const SERIES_STATE_INDICES: [usize; 7] = [
 pub fn series_sample(distance_m: f64, x: &[f64]) -> SeriesSample {
     SeriesSample::of_values(distance_m, SERIES_STATE_INDICES.map(|k| x[k]))
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// run.wgsl's `record_series` writes these state indices, in this order.
-    #[test]
-    fn recorded_state_indices_are_those_the_shader_writes() {
-        assert_eq!(SERIES_STATE_INDICES, [6, 27, 9, 11, 14, 15, 16]);
-        let shader = include_str!("../../shaders/run.wgsl");
-        assert!(shader
-            .contains("array<f32, 7>((*x)[6], (*x)[27], (*x)[9], (*x)[11], (*x)[14], (*x)[15],"));
-    }
-}

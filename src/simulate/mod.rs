@@ -341,10 +341,10 @@ pub fn steps_to_cover(distance_m: f64, step_m: f64) -> u64 {
 }
 
 /// Contact angle beyond which a wheel counts as flanging for Nadal's criterion [rad].
-const FLANGE_ANGLE_RAD: f64 = 0.8;
+pub const FLANGE_ANGLE_RAD: f64 = 0.8;
 
 /// Flange-climb indicator: Nadal's limit on Y/Q exceeded for this distance [m].
-const CLIMB_DISTANCE_M: f64 = 2.0;
+pub const CLIMB_DISTANCE_M: f64 = 2.0;
 
 /// The step counts and limits of one run (shared with the GPU driver, which runs the same
 /// loop): `steps` RK4 steps of `dt` cover the distance; every `sample_every` steps
