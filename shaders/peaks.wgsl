@@ -1,13 +1,14 @@
-// peaks.wgsl: the online peak record of one run, the twin of `analysis::PeakTracker`
-// (src/analysis/peaks.rs) in fixed arrays: samples, the running extreme and the three
+// peaks.wgsl: the online peak record of one run, the twin of `classify::PeakTracker`
+// (src/classify/peaks.rs) in fixed arrays: samples, the running extreme and the three
 // points of its parabola, ring buffers of the last 16 maxima and minima, tail range and
 // slopes, the whole run's range, the first non-finite sample and the stop reason; and the settle test (at rest or
-// on a steady cycle), the twin of `analysis::SettleDetector` (src/analysis/settle.rs). The
+// on a steady cycle), the twin of `classify::SettleDetector` (src/classify/settle.rs). The
 // host starts every record (tail start; tail, run and window ranges at -/+ f32::MAX
 // standing for -/+ infinity) and classifies it on the CPU.
 // Host wrapper: src/gpu/peaks.rs. Its structs (`Tracker` = `GpuTracker`, `Settle` =
 // `GpuSettle`, `SettleCriterion` = `GpuSettleCriterion`) and the constants `PEAK_CAPACITY`,
-// `F32_MAX` and `CYCLE_*` (src/classify/settle.rs) come from the generated prelude
+// `F32_MAX`, `CYCLE_*` (src/classify/settle.rs) and the periodic test's `PERIODIC_*`,
+// `MAX_PERIOD_PEAKS` (`Tolerances::default()`) come from the generated prelude
 // (src/gpu/prelude.rs). The settle test (`Settle`, `SettleDetector`): ranges of consecutive
 // windows of `window` samples; settled when, after two complete windows, the last one's
 // range is below the tolerance and at most `ratio` times the one before (or at most
@@ -225,8 +226,8 @@ fn phase_spread(tr: ptr<function, Tracker>, of_maxima: bool, period: u32) -> f32
 // The classifier's periodic test on the full rings (`settle::peaks_repeat`, thresholds of
 // `Tolerances::default()`: 0.02 mm or 1 % of the range, periods of 1 to 4 maxima).
 fn peaks_repeat(tr: ptr<function, Tracker>, range: f32) -> bool {
-    let allowed = max(2e-5, 0.01 * range);
-    for (var period = 1u; period <= 4u; period++) {
+    let allowed = max(PERIODIC_SPREAD_ABS, PERIODIC_SPREAD_REL * range);
+    for (var period = 1u; period <= MAX_PERIOD_PEAKS; period++) {
         if (phase_spread(tr, true, period) <= allowed && phase_spread(tr, false, period) <= allowed) {
             return true;
         }

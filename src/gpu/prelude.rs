@@ -21,7 +21,7 @@ use super::table::GpuTableInfo;
 use crate::classify::settle::{
     CYCLE_RESTART_WINDOWS, CYCLE_STEADY_ABS_M, CYCLE_STEADY_REL, CYCLE_STOP_WINDOWS,
 };
-use crate::classify::PEAK_CAPACITY;
+use crate::classify::{Tolerances, PEAK_CAPACITY};
 use crate::contact::simplified::{
     COARSE_CELLS, FINE_CELLS, MIN_SEMI_AXIS, SHAPE_SAMPLES, SLOPE_CAP, STRIPS,
 };
@@ -53,6 +53,7 @@ const _: () = {
 pub fn constants() -> Vec<WgslConst> {
     let u = WgslConst::u32;
     let f = WgslConst::f32;
+    let tolerances = Tolerances::default();
     let mut out = vec![
         // Model state layout (src/model/mod.rs).
         u("N_DOF", N_DOF),
@@ -91,6 +92,13 @@ pub fn constants() -> Vec<WgslConst> {
         f("CYCLE_STEADY_ABS", CYCLE_STEADY_ABS_M as f32),
         u("CYCLE_RESTART_WINDOWS", CYCLE_RESTART_WINDOWS as usize),
         u("CYCLE_STOP_WINDOWS", CYCLE_STOP_WINDOWS as usize),
+        // The periodic test of early stop (`settle::peaks_repeat`) uses the defaults.
+        f(
+            "PERIODIC_SPREAD_ABS",
+            tolerances.periodic_spread_abs_m as f32,
+        ),
+        f("PERIODIC_SPREAD_REL", tolerances.periodic_spread_rel as f32),
+        u("MAX_PERIOD_PEAKS", tolerances.max_period_peaks as usize),
         // Batch driver (src/gpu/run.rs, src/gpu/peaks.rs, src/simulate/mod.rs).
         u("WORKGROUP_SIZE", WORKGROUP_SIZE as usize),
         u("STATUS_RUNNING", STATUS_RUNNING as usize),
