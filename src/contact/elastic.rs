@@ -41,16 +41,7 @@ use std::sync::OnceLock;
 pub const VIRTUAL_PENETRATION: f64 = 0.55;
 
 /// How a patch's region is cut from the rigid interpenetration (see the module doc).
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    serde::Serialize,
-    serde::Deserialize,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PatchRegion {
     /// ε_x, ε_y from Hertz at the patch's effective curvature ratio: a Hertzian gap gives

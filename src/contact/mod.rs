@@ -34,16 +34,7 @@ pub mod simplified;
 mod strip_kernel;
 
 /// Which normal-contact model the contact tables are built with.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    serde::Serialize,
-    serde::Deserialize,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ContactModel {
     /// Kik–Piotrowski virtual penetration: every loaded patch under the static wheel load
@@ -55,16 +46,7 @@ pub enum ContactModel {
 }
 
 /// How the creep-force kernel sees an elastic contact's patch.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    serde::Serialize,
-    serde::Deserialize,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CreepPatch {
     /// The patch's own strips: half-lengths and bounds along the band

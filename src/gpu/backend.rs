@@ -12,6 +12,7 @@
 use super::context::{AdapterSelector, GpuContext, GpuError};
 use super::peaks::GpuTracker;
 use super::run::{GpuCase, GpuSeriesSample, GpuState, RunPipeline, WORKGROUP_SIZE};
+use super::shaders;
 use super::table::GpuTable;
 use crate::classify::{classify_run, Tolerances, DEFAULT_MIN_SWING_M};
 use crate::ensemble::{
@@ -108,7 +109,7 @@ impl GpuBackend {
         simulation: Simulation,
         options: GpuOptions,
     ) -> Result<GpuBackend, GpuError> {
-        let pipeline = RunPipeline::new(&context)?;
+        let pipeline = RunPipeline::new(&context, &shaders::batch_module())?;
         let table = GpuTable::upload(&context, &simulation.table_f32);
         Ok(GpuBackend {
             context,

@@ -7,7 +7,6 @@
 
 use super::context::{GpuContext, GpuError};
 use super::peaks::{GpuSettleCriterion, GpuTracker};
-use super::shaders;
 use super::table::GpuTable;
 use crate::model::{Params, N_STATE};
 use crate::simulate::SERIES_STATE_INDICES;
@@ -160,9 +159,12 @@ pub struct ChunkResult {
 }
 
 impl RunPipeline {
-    pub fn new(ctx: &GpuContext) -> Result<RunPipeline, GpuError> {
+    /// Compiles `run_cases` of `source`, the batch module
+    /// ([`shaders::batch_module`](super::shaders::batch_module); passed in, as the module is
+    /// built from this file's structs).
+    pub fn new(ctx: &GpuContext, source: &str) -> Result<RunPipeline, GpuError> {
         Ok(RunPipeline {
-            pipeline: compute_pipeline(ctx, &shaders::batch_module(), "run_cases")?,
+            pipeline: compute_pipeline(ctx, source, "run_cases")?,
         })
     }
 
