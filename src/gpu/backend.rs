@@ -12,6 +12,7 @@
 use super::context::{AdapterSelector, GpuContext, GpuError};
 use super::peaks::GpuTracker;
 use super::run::{GpuCase, GpuSeriesSample, GpuState, RunPipeline, WORKGROUP_SIZE};
+use super::shaders;
 use super::table::GpuTable;
 use crate::classify::{classify_run, Tolerances, DEFAULT_MIN_SWING_M};
 use crate::ensemble::{
@@ -108,7 +109,7 @@ impl GpuBackend {
         simulation: Simulation,
         options: GpuOptions,
     ) -> Result<GpuBackend, GpuError> {
-        let pipeline = RunPipeline::new(&context)?;
+        let pipeline = RunPipeline::new(&context, &shaders::batch_module())?;
         let table = GpuTable::upload(&context, &simulation.table_f32);
         Ok(GpuBackend {
             context,
@@ -217,7 +218,7 @@ impl GpuBackend {
         Ok(Ready {
             index,
             case: GpuCase {
-                model: (&model.params).into(),
+                model: model.params,
                 total_steps: plan.steps as u32,
                 sample_every: plan.sample_every.min(u32::MAX as u64) as u32,
                 dt: run.dt_s as f32,
