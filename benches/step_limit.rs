@@ -119,7 +119,7 @@ fn main() {
     for s in &scenarios {
         let dt = sim.step_rule(StepSize::Auto).dt_at(s.v);
         let case = RunCase {
-            track: s.track.clone(),
+            track: s.track,
             speed_mps: s.v,
             y0_m: s.y0,
             yaw0_rad: 0.0,

@@ -112,11 +112,19 @@ pub struct RunPipeline {
 }
 
 /// Compiles `entry` of a WGSL module (layout derived from the shader).
+///
+/// One compilation at a time in a process: a driver that compiles on the CPU (llvmpipe takes
+/// minutes for the batch module) and keeps a disk cache of compiled shaders (Mesa's) then
+/// compiles each module once, and every later backend of the process, on any device, finds
+/// it in the cache instead of compiling it again side by side (the test suite opens a device
+/// per test).
 pub fn compute_pipeline(
     ctx: &GpuContext,
     source: &str,
     entry: &str,
 ) -> Result<wgpu::ComputePipeline, GpuError> {
+    static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     ctx.capture(&format!("compiling `{entry}`"), || {
         let module = ctx
             .device
