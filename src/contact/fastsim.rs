@@ -83,7 +83,7 @@ pub struct Contact {
 }
 
 /// Result of the reference FASTSIM.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct FastsimResult {
     pub forces: Creep<f64>,
     /// Fraction of the contact area in adhesion (stick), 0..1.

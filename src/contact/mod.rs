@@ -90,7 +90,7 @@ pub struct Creepage<R> {
 }
 
 /// Tangential contact forces the rail exerts on the wheel, contact-local axes.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct Creep<R> {
     /// Longitudinal force [N].
     pub fx: R,

@@ -41,7 +41,7 @@ impl CriticalSpeedOptions {
 }
 
 /// The linear critical speed and the mode that goes unstable there.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct CriticalSpeed {
     /// Root of the growth rate, linearly interpolated inside the final bracket, m/s.
     pub v_c_mps: f64,
@@ -52,10 +52,11 @@ pub struct CriticalSpeed {
 }
 
 /// The eigenvalues at one speed of a scan.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ScanPoint {
     pub v_mps: f64,
-    /// Sorted as by [`eigenvalues`].
+    /// Sorted as by [`eigenvalues`]; serialised as `[re, im]` pairs [1/s].
+    #[serde(serialize_with = "super::eigen::complex_pairs")]
     pub eigenvalues: Vec<Complex<f64>>,
     /// Largest real part of the watched oscillatory modes, 1/s (`None`: no such mode).
     pub growth_rate: Option<f64>,

@@ -42,8 +42,10 @@ pub fn growth_rate(eigs: &[Complex<f64>], min_imag_rad_s: f64) -> Option<f64> {
 }
 
 /// One mode: its eigenvalue (with `Im >= 0`), damped frequency and damping ratio.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Mode {
+    /// Serialised as `[re, im]` [1/s].
+    #[serde(serialize_with = "complex_pair")]
     pub eigenvalue: Complex<f64>,
     /// `|Im lambda| / 2 pi`, Hz.
     pub frequency_hz: f64,
@@ -97,4 +99,18 @@ pub(super) fn fastest_growing_oscillatory(
 /// 0, real eigenvalues too).
 fn oscillatory(eigs: &[Complex<f64>], min_imag_rad_s: f64) -> impl Iterator<Item = &Complex<f64>> {
     eigs.iter().filter(move |e| e.im >= min_imag_rad_s)
+}
+
+/// A complex number as `[re, im]` (nalgebra's `Complex` has no serde form here).
+fn complex_pair<S: serde::Serializer>(z: &Complex<f64>, s: S) -> Result<S::Ok, S::Error> {
+    serde::Serialize::serialize(&[z.re, z.im], s)
+}
+
+/// Complex numbers as a list of `[re, im]` pairs.
+pub(crate) fn complex_pairs<S: serde::Serializer>(
+    zs: &[Complex<f64>],
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    let pairs: Vec<[f64; 2]> = zs.iter().map(|z| [z.re, z.im]).collect();
+    serde::Serialize::serialize(&pairs, s)
 }
