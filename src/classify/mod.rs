@@ -2,7 +2,7 @@
 //! from a compact record that is built online, sample by sample ([`PeakTracker`]), so that the
 //! GPU kernel can build the same record and the CPU classifies it ([`classify`]).
 //!
-//! # Definitions (for the README)
+//! # Definitions (docs/model.md, "Classification and metrics")
 //! The signal is the leading wheelset's lateral displacement y_lw against distance s. Only its
 //! **settled tail** counts: samples at s >= `tail_start_m` (chosen by the caller, e.g. the last
 //! half of the run).

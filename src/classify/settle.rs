@@ -60,7 +60,7 @@
 //!
 //! A slow transient passes for steady only if its envelope moves less than 0.1 % of the
 //! range per 100 m for 500 m. The check: the default map with and without this stop gives
-//! 792 of 792 statuses equal and every metric within 1 % or 0.05 mm (README, Validation).
+//! 792 of 792 statuses equal and every metric within 1 % or 0.05 mm (docs/validation.md).
 
 use super::peaks::{PeakRing, PeakTracker, PEAK_CAPACITY};
 use super::tolerances::Tolerances;

@@ -14,6 +14,7 @@ use crate::report::orbits::{branch_series, DrawnOrbit, OrbitTables};
 use crate::report::writer::write_json;
 use crate::report::{svg, Panel};
 use crate::simulate::{Precision, StepSize};
+use crate::track::Track;
 use clap::Args;
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
@@ -77,14 +78,15 @@ pub struct OrbitsArgs {
 }
 
 impl OrbitsArgs {
-    /// The checked study (numbers checked before any work starts).
+    /// The study with its numbers checked, on straight track until the caller sets
+    /// `--radius`'s (numbers, then setup, then track: the order of the messages).
     fn study(&self) -> Result<OrbitStudy, InputError> {
         let (tolerance, fd_step) = match self.f32_columns() {
             true => F32_NEWTON,
             false => F64_NEWTON,
         };
         let study = OrbitStudy {
-            track: self.track.track()?,
+            track: Track::straight(),
             from_mps: self.from,
             to_mps: self.to,
             step_mps: self.step,
@@ -121,32 +123,30 @@ impl OrbitsArgs {
 }
 
 pub fn run(args: &OrbitsArgs) -> anyhow::Result<()> {
-    let study = args.study()?;
+    let mut study = args.study()?;
     let sim = args.setup.simulation()?;
+    study.track = args.track.track()?;
     std::fs::create_dir_all(&args.output).map_err(|e| InputError::io(&args.output, e))?;
     let mut batch = sim.clone();
     batch.batch_early_stop = false;
-    let backend = args.compute().backend(batch)?;
-    // Both callbacks write: the tables are created once the first cycle is known (no
-    // files for a start without one), then take every orbit as it is found.
+    // The tables are created once the first cycle is known (no files for a start without
+    // one); the second callback writes every orbit as it is found.
     let tables: RefCell<Option<OrbitTables>> = RefCell::new(None);
     let write_error: RefCell<Option<InputError>> = RefCell::new(None);
     let clock = std::time::Instant::now();
     let result = orbit_study(
         &sim,
-        &*backend,
+        || args.compute().backend(batch),
         &study,
-        |period| {
+        |period, backend| {
             eprintln!(
                 "orbits: first cycle at {} m/s, period {:.4} s; Newton columns on {}",
                 args.from,
                 period,
                 backend.name()
             );
-            match OrbitTables::create(&args.output) {
-                Ok(t) => *tables.borrow_mut() = Some(t),
-                Err(e) => *write_error.borrow_mut() = Some(e),
-            }
+            *tables.borrow_mut() = Some(OrbitTables::create(&args.output)?);
+            Ok(())
         },
         |p| {
             report(p);

@@ -11,6 +11,7 @@ use crate::report::analyses::{continuation_csv, ramp_csv};
 use crate::report::writer::write_text;
 use crate::report::{svg, Panel, Series, Style};
 use crate::simulate::StepSize;
+use crate::track::Track;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -53,15 +54,15 @@ pub struct RampArgs {
 }
 
 impl DescentArgs {
-    /// The checked descent.
-    fn descent(&self) -> Result<Descent, InputError> {
-        Ok(Descent {
-            track: self.track.track()?,
+    /// The descent on `track`.
+    fn descent(&self, track: Track) -> Descent {
+        Descent {
+            track,
             from_mps: self.from,
             to_mps: self.to,
             y0_m: self.y0,
             dt: self.dt,
-        })
+        }
     }
 }
 
@@ -69,7 +70,7 @@ pub fn run_ramp(ramp: &RampArgs) -> anyhow::Result<()> {
     let args = &ramp.descent;
     let sim = args.setup.simulation()?;
     let config = RampConfig {
-        descent: args.descent()?,
+        descent: args.descent(args.track.track()?),
         rate_per_km: ramp.rate,
     };
     let result = analysis_ramp(&sim, &config)?;
@@ -124,14 +125,16 @@ pub struct ContinuationArgs {
 
 pub fn run_continuation(cont: &ContinuationArgs) -> anyhow::Result<()> {
     let args = &cont.descent;
-    let config = ContinuationConfig {
-        descent: args.descent()?,
+    // The numbers first, then the setup, then the track (the order of the messages).
+    let mut config = ContinuationConfig {
+        descent: args.descent(Track::straight()),
         step_mps: cont.step,
         distance_m: cont.distance,
         early_stop: !cont.no_early_stop,
     };
     config.validate()?;
     let sim = args.setup.simulation()?;
+    config.descent.track = args.track.track()?;
     let result = continuation(&sim, &config, |row| {
         eprintln!(
             "v {} m/s: {} p-t-p {:.3} mm",

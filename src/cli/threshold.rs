@@ -28,7 +28,7 @@ pub struct ThresholdArgs {
     #[arg(long, default_value_t = 2000.0, allow_hyphen_values = true)]
     pub distance: f64,
     /// Integration step [s], or `auto`: chosen per speed so that the fastest creep-damped
-    /// mode is resolved (see the README, "time step").
+    /// mode is resolved (see docs/model.md, "Time step").
     #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     pub dt: StepSize,
     #[command(flatten)]

@@ -1,6 +1,6 @@
 //! Who runs a batch: the [`Simulator`] of one case, the [`Backend`] trait every batch runner
-//! implements (CPU here, GPU later), and [`CpuBackend`], a rayon pool over cases. Both
-//! traits can record the decimated series of chosen cases ([`SeriesRequest`]).
+//! implements (the CPU here, the GPU in `crate::gpu`), and [`CpuBackend`], a rayon pool over
+//! cases. Both traits can record the decimated series of chosen cases ([`SeriesRequest`]).
 
 use super::case::Case;
 use super::series::{SeriesRequest, SeriesSpec};

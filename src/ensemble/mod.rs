@@ -1,5 +1,5 @@
 //! The ensemble engine: batches of independent simulations ([`Case`]s, built by a
-//! [`CaseGrid`]) run by a [`Backend`] (CPU now, GPU later) that reports each case's
+//! [`CaseGrid`]) run by a [`Backend`] (the CPU here, the GPU in `crate::gpu`) that reports each case's
 //! [`Summary`] as it finishes. [`run_batch`] streams the summaries into a results CSV
 //! ([`output`]), resumes an interrupted run, runs one [`Shard`] of a grid for job arrays, and
 //! [`merge`] joins shard outputs into the file an unsharded run writes.

@@ -204,28 +204,31 @@ impl BranchSummary {
     }
 }
 
-/// Runs the study: `backend`'s simulator must be (a copy of) `sim` without early stop.
-/// `on_first` gets the first cycle's period before the continuation starts, `on_point`
-/// every orbit as it is found.
+/// Runs the study. `make_backend` is called once the start has settled on its cycle (so a
+/// start without one fails before any device is opened); its simulator must be (a copy of)
+/// `sim` without early stop. `on_first` gets the first cycle's period and the backend before
+/// the continuation starts (an error from it ends the study there), `on_point` every orbit
+/// as it is found.
 pub fn orbit_study(
     sim: &Simulation,
-    backend: &dyn Backend,
+    make_backend: impl FnOnce() -> anyhow::Result<Box<dyn Backend>>,
     study: &OrbitStudy,
-    on_first: impl FnOnce(f64),
+    on_first: impl FnOnce(f64, &dyn Backend) -> anyhow::Result<()>,
     on_point: impl FnMut(&BranchPoint),
 ) -> anyhow::Result<OrbitStudyResult> {
     study.validate()?;
     let step = sim.step_rule(study.dt);
     let start = settled_state(sim, study, step.dt_at(study.from_mps))?;
+    let backend = make_backend()?;
     let flow = VehicleFlow {
         simulation: sim,
-        backend,
+        backend: &*backend,
         track: study.track,
         step,
         max_dt: study.max_dt_s,
     };
     let guess = cycle_guess(&flow, study.from_mps, &start, 10.0)?;
-    on_first(guess.period);
+    on_first(guess.period, &*backend)?;
     let branch = follow_branch(&flow, &guess, &study.branch_options(), on_point)?;
     let (lo, hi) = study.window();
     let v_c = critical_speed(
