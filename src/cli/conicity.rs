@@ -5,7 +5,7 @@ use super::pair::{elastic_settings, PairArgs};
 use crate::contact::ContactModel;
 use crate::contact::PatchRegion;
 use crate::error::InputError;
-use crate::geometry::{delta_r_function, equivalent_conicity, ContactTables, RollModel, TableGrid};
+use crate::geometry::{conicity_table, delta_r_function, ContactTables, RollModel, TableGrid};
 use clap::{Args, ValueEnum};
 
 /// Wheelset roll convention for the Δr function.
@@ -69,7 +69,7 @@ pub fn run(args: &ConicityArgs) -> anyhow::Result<()> {
                 &elastic_settings(args.wheel_load, args.patch_region)?,
             )?
             .elastic_delta_r_curve()
-            .expect("elastic tables carry the elastic Δr")
+            .ok_or_else(|| anyhow::anyhow!("the elastic tables carry no elastic Δr"))?
         }
     };
     let amplitudes: Vec<f64> = match args.amplitude {
@@ -81,10 +81,11 @@ pub fn run(args: &ConicityArgs) -> anyhow::Result<()> {
         pair.wheel_name, pair.rail_name, args.roll, args.contact
     );
     println!("amplitude_m,tan_gamma_e");
-    for a in amplitudes {
-        match equivalent_conicity(&y, &dr, a) {
-            Ok(c) => println!("{a:.4},{c:.4}"),
-            Err(e) => println!("{a:.4},  # {e}"),
+    for row in conicity_table(&y, &dr, &amplitudes) {
+        let a = row.amplitude_m;
+        match (row.tan_gamma_e, row.error) {
+            (Some(c), _) => println!("{a:.4},{c:.4}"),
+            (None, e) => println!("{a:.4},  # {}", e.unwrap_or_default()),
         }
     }
     Ok(())

@@ -180,6 +180,34 @@ pub fn delta_r_function(
     Ok((y, dr))
 }
 
+/// One amplitude of a conicity table: tan γe, or why the function gives none there.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ConicityRow {
+    pub amplitude_m: f64,
+    pub tan_gamma_e: Option<f64>,
+    /// Why there is no tan γe at this amplitude (e.g. Δr does not change sign).
+    pub error: Option<String>,
+}
+
+/// tan γe of the Δr(y) samples at each of `amplitudes` [m], one row each.
+pub fn conicity_table(y: &[f64], delta_r: &[f64], amplitudes: &[f64]) -> Vec<ConicityRow> {
+    amplitudes
+        .iter()
+        .map(|&a| match equivalent_conicity(y, delta_r, a) {
+            Ok(c) => ConicityRow {
+                amplitude_m: a,
+                tan_gamma_e: Some(c),
+                error: None,
+            },
+            Err(e) => ConicityRow {
+                amplitude_m: a,
+                tan_gamma_e: None,
+                error: Some(e.to_string()),
+            },
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

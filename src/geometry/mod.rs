@@ -25,7 +25,9 @@ pub mod patch;
 pub mod search;
 pub mod tables;
 
-pub use conicity::{delta_r_function, equivalent_conicity, ConicityError};
+pub use conicity::{
+    conicity_table, delta_r_function, equivalent_conicity, ConicityError, ConicityRow,
+};
 pub use elastic::{ElasticSettings, ElasticWheel, PatchSummary};
 pub use grid::{TableEntry, TableGrid};
 pub use layout::{ContactPair, RollModel, TrackLayout, WheelSide};
