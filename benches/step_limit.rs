@@ -57,13 +57,23 @@ fn dominant_dof(j: &DMatrix<f64>, lambda: Complex<f64>) -> &'static str {
     DOF_NAMES[best]
 }
 
+/// Which state of a run is linearised.
+#[derive(Clone, Copy)]
+enum At {
+    /// The final state.
+    End,
+    /// The state of the tail's largest |y_lw|.
+    LargestY,
+    /// The state of the tail's y_lw nearest zero.
+    CentreCrossing,
+}
+
 struct Scenario {
     name: &'static str,
     track: Track,
     v: f64,
     y0: f64,
-    /// Which state of the run: the final one, or the one of largest |y_lw|.
-    at_largest: bool,
+    at: At,
 }
 
 fn main() {
@@ -74,42 +84,42 @@ fn main() {
             track: Track::straight(),
             v: 5.0,
             y0: 0.0045,
-            at_largest: false,
+            at: At::End,
         },
         Scenario {
             name: "middle speed, stationary",
             track: Track::straight(),
             v: 40.0,
             y0: 0.0045,
-            at_largest: false,
+            at: At::End,
         },
         Scenario {
             name: "hunting, largest y_lw",
             track: Track::straight(),
             v: 65.0,
             y0: 0.0045,
-            at_largest: true,
+            at: At::LargestY,
         },
         Scenario {
             name: "hunting, centre crossing",
             track: Track::straight(),
             v: 65.0,
             y0: 0.0045,
-            at_largest: false,
+            at: At::CentreCrossing,
         },
         Scenario {
             name: "curving R 1200 m",
             track: Track::new(1200.0, Turn::Left, CantRule::default()).unwrap(),
             v: 40.0,
             y0: 0.0,
-            at_largest: false,
+            at: At::End,
         },
         Scenario {
             name: "flange contact R 300 m",
             track: Track::new(300.0, Turn::Left, CantRule::default()).unwrap(),
             v: 25.0,
             y0: 0.0,
-            at_largest: false,
+            at: At::End,
         },
     ];
     println!(
@@ -141,18 +151,12 @@ fn main() {
         };
         let k_y = wheelset(0) + WS_Y;
         let tail = series.states.len() / 2;
-        let state = if s.at_largest {
-            series.states[tail..]
-                .iter()
-                .max_by(|a, b| a[k_y].abs().partial_cmp(&b[k_y].abs()).unwrap())
-                .unwrap()
-        } else if s.name.contains("crossing") {
-            series.states[tail..]
-                .iter()
-                .min_by(|a, b| a[k_y].abs().partial_cmp(&b[k_y].abs()).unwrap())
-                .unwrap()
-        } else {
-            series.states.last().unwrap()
+        let abs_y = |x: &&Vec<f64>| x[k_y].abs();
+        let by_abs_y = |a: &&Vec<f64>, b: &&Vec<f64>| abs_y(a).total_cmp(&abs_y(b));
+        let state = match s.at {
+            At::End => series.states.last().unwrap(),
+            At::LargestY => series.states[tail..].iter().max_by(by_abs_y).unwrap(),
+            At::CentreCrossing => series.states[tail..].iter().min_by(by_abs_y).unwrap(),
         };
         let track = sim.track_case(&s.track, s.v).unwrap();
         let model = sim.model(&track);

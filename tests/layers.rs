@@ -159,7 +159,7 @@ fn expand(text: &str) -> Vec<Vec<String>> {
 }
 
 /// Every path in `code` as an absolute module path, resolved against `module` (the module
-/// the file is), with `is_dir_module` true for mod.rs/lib.rs files.
+/// the file is; a mod.rs/lib.rs file is the module of its folder).
 fn paths(code: &str, module: &Module) -> Vec<Vec<String>> {
     let mut out = Vec::new();
     let bytes = code.as_bytes();
@@ -194,6 +194,7 @@ fn paths(code: &str, module: &Module) -> Vec<Vec<String>> {
 }
 
 /// Names a module re-exports from its children: (module, name) -> the child module path.
+/// Renaming re-exports (`pub use child::item as alias`) are not followed: `src/` has none.
 fn reexports(sources: &BTreeMap<Module, String>) -> BTreeMap<(Module, String), Module> {
     let mut out = BTreeMap::new();
     for (module, code) in sources {
@@ -216,10 +217,8 @@ fn reexports(sources: &BTreeMap<Module, String>) -> BTreeMap<(Module, String), M
                 let Some(name) = p.last().cloned() else {
                     continue;
                 };
-                let name = name.split(" as ").last().unwrap().trim().to_string();
                 let mut target = base.clone();
                 target.extend(p[..p.len() - 1].iter().cloned());
-                // `pub use child::item as alias`: the alias is the last word of the group item
                 out.insert((module.clone(), name), target);
             }
         }

@@ -198,21 +198,20 @@ impl BackendArgs {
     /// the CPU for whatever is left after a device error.
     pub fn backend(&self, mut simulation: Simulation) -> anyhow::Result<Box<dyn Backend>> {
         simulation.set_precision(self.precision);
-        let simulator = simulation;
         match self.backend {
-            BackendChoice::Cpu => Ok(Box::new(CpuBackend::new(simulator, self.threads))),
+            BackendChoice::Cpu => Ok(Box::new(CpuBackend::new(simulation, self.threads))),
             BackendChoice::Gpu => {
-                let gpu = self.gpu_backend(&simulator, false)?;
+                let gpu = self.gpu_backend(&simulation, false)?;
                 Ok(Box::new(gpu))
             }
-            BackendChoice::Auto => match self.gpu_backend(&simulator, true) {
+            BackendChoice::Auto => match self.gpu_backend(&simulation, true) {
                 Ok(gpu) => {
                     eprintln!("--backend auto: running on {}", gpu.name());
-                    let cpu = CpuBackend::new(simulator, self.threads);
+                    let cpu = CpuBackend::new(simulation, self.threads);
                     Ok(Box::new(Fallback::new(Box::new(gpu), Box::new(cpu))))
                 }
                 Err(err) => {
-                    let cpu = CpuBackend::new(simulator, self.threads);
+                    let cpu = CpuBackend::new(simulation, self.threads);
                     eprintln!(
                         "warning: --backend auto: {err:#}; running on {}",
                         cpu.name()

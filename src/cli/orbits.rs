@@ -5,7 +5,10 @@
 
 use super::engine_args::{BackendArgs, BackendChoice};
 use super::setup::{SetupArgs, TrackArgs};
-use crate::analysis::orbits::study::{F32_NEWTON, F64_NEWTON};
+use crate::analysis::orbits::study::{
+    DEFAULT_DISTANCE_M, DEFAULT_MAX_ORBITS, DEFAULT_MIN_PTP_M, DEFAULT_STEP_MPS, DEFAULT_Y0_M,
+    F32_NEWTON, F64_NEWTON,
+};
 use crate::analysis::orbits::{
     orbit_study, Branch, BranchPoint, BranchSummary, NewtonOptions, OrbitStudy, ORBIT_MAX_DT_S,
 };
@@ -34,13 +37,13 @@ pub struct OrbitsArgs {
     #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
     pub to: f64,
     /// Largest change of speed between two orbits [m/s].
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_STEP_MPS, allow_hyphen_values = true)]
     pub step: f64,
     /// Initial lateral displacement of the run that gives the first cycle [m].
-    #[arg(long, default_value_t = 0.0045, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_Y0_M, allow_hyphen_values = true)]
     pub y0: f64,
     /// Longest distance of that run [m] (it stops once settled on its cycle).
-    #[arg(long, default_value_t = 3000.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_DISTANCE_M, allow_hyphen_values = true)]
     pub distance: f64,
     /// Integration step [s] or `auto` (per speed, as for every simulation) of the first
     /// run; the orbits take the whole number of steps per period that keeps the step at or
@@ -53,10 +56,10 @@ pub struct OrbitsArgs {
     #[arg(long, default_value_t = ORBIT_MAX_DT_S, allow_hyphen_values = true)]
     pub max_dt: f64,
     /// The branch ends at an orbit with a smaller p-t-p of y_lw [m]: the Hopf end.
-    #[arg(long, default_value_t = 5e-5, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_MIN_PTP_M, allow_hyphen_values = true)]
     pub min_ptp: f64,
     /// Largest number of orbits.
-    #[arg(long, default_value_t = 200, allow_hyphen_values = true, value_parser = super::parse_count)]
+    #[arg(long, default_value_t = DEFAULT_MAX_ORBITS, allow_hyphen_values = true, value_parser = super::parse_count)]
     pub max_orbits: usize,
     /// Newton tolerance: scaled residual (positions in mm, velocities in cm/s); default
     /// 1e-8 in f64, 1e-4 for f32 columns (GPU or --precision f32), whose round-off floor is

@@ -10,7 +10,6 @@
 use crate::error::InputError;
 use serde::Serialize;
 use std::fs::File;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Serialisers for `#[serde(serialize_with = "...")]` on CSV row fields.
@@ -161,20 +160,6 @@ impl<R: CsvRow> CsvFile<R> {
     fn error(&self, e: csv::Error) -> InputError {
         InputError::io(&self.path, std::io::Error::other(e.to_string()))
     }
-}
-
-/// Writes CSV text to any writer (series, tables streamed to a file).
-pub fn write_records<W: Write, I, R, F>(out: W, records: I) -> std::io::Result<()>
-where
-    I: IntoIterator<Item = R>,
-    R: IntoIterator<Item = F>,
-    F: AsRef<[u8]>,
-{
-    let mut w = builder().from_writer(out);
-    for record in records {
-        w.write_record(record)?;
-    }
-    w.flush()
 }
 
 #[cfg(test)]

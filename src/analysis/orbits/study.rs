@@ -22,6 +22,13 @@ pub const F64_NEWTON: (f64, f64) = (1e-8, 1e-6);
 /// 2e-3 and the trivial one is within 1.2e-3 of 1, and Newton stalls near a residual of 1e-5.
 pub const F32_NEWTON: (f64, f64) = (1e-4, 1e-2);
 
+/// The defaults of an orbit study (and of `railstab orbits`' options).
+pub const DEFAULT_STEP_MPS: f64 = 1.0;
+pub const DEFAULT_Y0_M: f64 = 0.0045;
+pub const DEFAULT_DISTANCE_M: f64 = 3000.0;
+pub const DEFAULT_MIN_PTP_M: f64 = 5e-5;
+pub const DEFAULT_MAX_ORBITS: usize = 200;
+
 /// What an orbit study takes (field names as the command line's options, which the
 /// messages of [`OrbitStudy::validate`] name).
 #[derive(Debug, Clone, PartialEq)]
@@ -54,13 +61,13 @@ impl OrbitStudy {
             track,
             from_mps,
             to_mps,
-            step_mps: 1.0,
-            y0_m: 0.0045,
-            distance_m: 3000.0,
+            step_mps: DEFAULT_STEP_MPS,
+            y0_m: DEFAULT_Y0_M,
+            distance_m: DEFAULT_DISTANCE_M,
             dt: StepSize::Auto,
             max_dt_s: ORBIT_MAX_DT_S,
-            min_ptp_m: 5e-5,
-            max_orbits: 200,
+            min_ptp_m: DEFAULT_MIN_PTP_M,
+            max_orbits: DEFAULT_MAX_ORBITS,
             newton: NewtonOptions {
                 tolerance: F64_NEWTON.0,
                 fd_step: F64_NEWTON.1,
