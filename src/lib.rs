@@ -16,6 +16,7 @@ pub mod model;
 pub mod profile;
 pub mod real;
 pub mod report;
+pub mod sensitivity;
 pub mod simulate;
 pub mod track;
 pub mod vehicle;

@@ -9,6 +9,8 @@
 
 pub mod layout;
 mod locate;
+pub mod overrides;
+pub(crate) use locate::line_of_offset;
 mod validate;
 
 pub use layout::{
@@ -52,6 +54,10 @@ pub struct Vehicle {
     pub track: Option<TrackDynamics>,
     /// The conical-wheel contact law's parameters (with `contact.law = "conical"`).
     pub conical: Option<ConicalContact>,
+    /// Smoothing of the wheel and rail profiles before the contact tables are built
+    /// (`[smoothing]`; none without it).
+    #[serde(default)]
+    pub smoothing: ProfileSmoothing,
     pub track_geometry: TrackGeometry,
     pub contact: ContactMaterial,
     pub environment: Environment,
@@ -109,6 +115,18 @@ pub struct TrackGeometry {
     pub rail_inclination_ratio: f64,
     /// s: distance between the rail-head centres, the base of cant H [m].
     pub rail_head_centre_distance_m: f64,
+}
+
+/// Smoothing lengths of the profiles (`[smoothing]`): each profile is smoothed along its arc
+/// length by the smoothing spline of [`crate::profile::smooth_along_arc`] before the contact
+/// tables are built; 0 leaves it as read.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ProfileSmoothing {
+    /// L of the wheel profile [m].
+    pub wheel_length_m: f64,
+    /// L of the rail profile [m].
+    pub rail_length_m: f64,
 }
 
 /// Wheel/rail material and friction for the contact mechanics.
@@ -191,10 +209,52 @@ impl Vehicle {
 
     /// Reads and validates a vehicle file.
     pub fn from_file(path: &Path) -> Result<Vehicle, InputError> {
+        let (text, name) = Vehicle::source(path.to_str().unwrap_or_default())?;
+        Vehicle::from_toml_str(&text, &name)
+    }
+
+    /// The TOML text of a built-in vehicle or a vehicle file, and the name messages give it.
+    pub fn source(name_or_path: &str) -> Result<(String, String), InputError> {
+        if let Some((name, text)) = PRESETS.iter().find(|(n, _)| *n == name_or_path) {
+            return Ok((
+                text.to_string(),
+                format!("profiles/vehicles/{name}.toml (built in)"),
+            ));
+        }
+        let path = Path::new(name_or_path);
         let bytes = std::fs::read(path).map_err(|err| InputError::io(path, err))?;
         let name = path.display().to_string();
-        let text = crate::profile::decode_utf8(&name, bytes)?;
-        Vehicle::from_toml_str(&text, &name)
+        Ok((crate::profile::decode_utf8(&name, bytes)?, name))
+    }
+
+    /// Vehicle TOML `text` with the values `overrides` set (see [`overrides`]), parsed and
+    /// validated like a file; a bad set value is reported at its key's line with the value set.
+    pub fn from_toml_with(
+        text: &str,
+        file_name: &str,
+        overrides: &[(overrides::KeyPath, toml::Value)],
+    ) -> Result<Vehicle, InputError> {
+        if overrides.is_empty() {
+            return Vehicle::from_toml_str(text, file_name);
+        }
+        let mut document: toml::Value =
+            toml::from_str(text).map_err(|err| locate::toml_error(text, file_name, &err))?;
+        for (path, value) in overrides {
+            overrides::apply(&mut document, path, value)
+                .map_err(|why| InputError::parameter(path.to_string(), value, why))?;
+        }
+        let vehicle = Vehicle::deserialize(document).map_err(|err| {
+            let set: Vec<String> = overrides
+                .iter()
+                .map(|(p, v)| format!("{p} = {v}"))
+                .collect();
+            InputError::file(
+                file_name,
+                format!("with {}: {}", set.join(", "), err.message()),
+            )
+        })?;
+        validate::check(&vehicle).map_err(|bad| locate::field_error(text, file_name, bad))?;
+        Ok(vehicle)
     }
 
     /// Parses and validates vehicle TOML `text`; `file_name` is used in error messages.

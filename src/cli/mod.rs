@@ -13,6 +13,7 @@ pub mod orbits;
 pub mod pair;
 pub mod patch;
 pub mod ramp;
+pub mod sensitivity;
 pub mod series;
 pub mod setup;
 pub mod simulate;
@@ -60,6 +61,9 @@ pub enum Command {
     /// Periodic orbits by shooting, Floquet multipliers, continuation through the fold (v_n)
     /// and the unstable branch to the Hopf point.
     Orbits(orbits::OrbitsArgs),
+    /// Critical speeds of an ensemble of vehicles (tolerances, unknown parameters): their
+    /// band and Sobol sensitivity indices.
+    Sensitivity(sensitivity::SensitivityArgs),
     /// The complete bifurcation diagram of one radius from bifurcation/threshold/linear outputs.
     Diagram(diagram::DiagramArgs),
     /// GPU adapters, their limits, and which one the GPU backend would use.
@@ -106,6 +110,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Continuation(args) => ramp::run_continuation(&args),
         Command::Orbits(args) => orbits::run(&args),
         Command::Diagram(args) => diagram::run(&args),
+        Command::Sensitivity(args) => sensitivity::run_sensitivity(&args),
         Command::Merge(args) => merge::run(&args),
         Command::GpuInfo(args) => gpu_info::run(&args),
     }

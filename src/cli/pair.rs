@@ -5,7 +5,7 @@ use crate::contact::Material;
 use crate::error::InputError;
 use crate::geometry::ElasticSettings;
 use crate::geometry::{ContactPair, RollModel, TrackLayout};
-use crate::profile::{resolve, ProfileKind};
+use crate::profile::{resolve, smooth_along_arc, ProfileKind};
 use crate::simulate::static_wheel_load;
 use crate::vehicle::Vehicle;
 use clap::Args;
@@ -34,6 +34,22 @@ pub struct PairArgs {
     /// Rail inclination, as a ratio `1/40` or an angle in rad; `0` for none.
     #[arg(long, default_value = "1/40", value_parser = parse_inclination, allow_hyphen_values = true)]
     pub inclination: f64,
+    /// Smoothing length of the wheel profile [m], along its arc length (0: as read).
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    pub smooth_wheel: f64,
+    /// Smoothing length of the rail profile [m], along its arc length (0: as read).
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    pub smooth_rail: f64,
 }
 
 /// Parses `1/40` (a slope ratio) or a plain number (an angle in rad).
@@ -81,8 +97,11 @@ impl PairArgs {
 
     /// Reads both profiles and places them.
     pub fn pair(&self, roll: RollModel) -> Result<ContactPair, InputError> {
-        let wheel = resolve(&self.wheel, ProfileKind::Wheel)?;
-        let rail = resolve(&self.rail, ProfileKind::Rail)?;
+        let wheel = smooth_along_arc(
+            &resolve(&self.wheel, ProfileKind::Wheel)?,
+            self.smooth_wheel,
+        )?;
+        let rail = smooth_along_arc(&resolve(&self.rail, ProfileKind::Rail)?, self.smooth_rail)?;
         ContactPair::new(&wheel, &rail, self.layout(roll))
     }
 }

@@ -44,6 +44,15 @@ pub struct SetupArgs {
     /// vehicle file's `contact.law`.
     #[arg(long, value_enum)]
     pub contact_law: Option<ContactLaw>,
+    /// Smoothing length of the wheel profile [m] (smoothed along its arc length before the
+    /// tables are built; 0: as read); default: the vehicle file's `smoothing.wheel_length_m`
+    /// (HSFV1: 0).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub smooth_wheel: Option<f64>,
+    /// Smoothing length of the rail profile [m]; default: the vehicle file's
+    /// `smoothing.rail_length_m` (HSFV1: 0).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub smooth_rail: Option<f64>,
     /// The wheelset a run observes (its lateral displacement is classified, plotted and
     /// stopped on), by its name in the vehicle file; default: the leading wheelset.
     #[arg(long)]
@@ -68,8 +77,14 @@ impl SetupArgs {
         }
         if let Some(law) = self.contact_law {
             vehicle.contact.law = law;
-            vehicle.validate()?;
         }
+        if let Some(length) = self.smooth_wheel {
+            vehicle.smoothing.wheel_length_m = length;
+        }
+        if let Some(length) = self.smooth_rail {
+            vehicle.smoothing.rail_length_m = length;
+        }
+        vehicle.validate()?;
         let mut sim = Simulation::from_profiles(vehicle, &self.wheel, &self.rail)?;
         if let Some(name) = &self.observe {
             sim.observe(name)?;

@@ -31,5 +31,5 @@ pub use conicity::{
 pub use elastic::{ElasticSettings, ElasticWheel, PatchSummary};
 pub use grid::{TableEntry, TableGrid};
 pub use layout::{ContactPair, RollModel, TrackLayout, WheelSide};
-pub use search::{ContactSolution, SecondContact, WheelContact};
+pub use search::{ContactSolution, GeometryError, SecondContact, WheelContact};
 pub use tables::ContactTables;

@@ -29,7 +29,7 @@ pub use builtin::{builtin, builtin_names, resolve};
 pub use raw::RawPoint;
 pub(crate) use read::decode_utf8;
 pub use read::{parse_str, read_file, Format};
-pub use smooth::{smooth, smoothed_profile};
+pub use smooth::{smooth, smooth_along_arc, smoothed_profile};
 pub use spline::{Spline, SplinePoint};
 
 /// Which body a profile describes.

@@ -40,19 +40,81 @@ pub fn smooth(profile: &Profile, length: f64) -> Result<Spline, InputError> {
             "smoothing needs at least 3 points in strictly increasing y",
         ));
     }
-    let h: Vec<f64> = y.windows(2).map(|w| w[1] - w[0]).collect();
-    let w = interval_weights(&h);
-    let alpha = length.powi(4);
-    let gamma = solve_second_derivatives(&h, &w, z, alpha);
-    let g: Vec<f64> = (0..n)
-        .map(|r| z[r] - alpha / w[r] * q_times(&h, &gamma, r))
-        .collect();
-    let mut m = vec![0.0; n];
-    m[1..n - 1].copy_from_slice(&gamma);
+    let (g, m) = smoothing_values(y, z, length);
     Ok(Spline {
         y: y.clone(),
         z: g,
         m,
+    })
+}
+
+/// The smoothing spline of the samples `v` at the strictly increasing abscissae `x`, with
+/// smoothing length `length`: its values at `x` and its second derivatives there (zero at
+/// both ends, the natural spline's).
+fn smoothing_values(x: &[f64], v: &[f64], length: f64) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len();
+    let h: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();
+    let w = interval_weights(&h);
+    let alpha = length.powi(4);
+    let gamma = solve_second_derivatives(&h, &w, v, alpha);
+    let g: Vec<f64> = (0..n)
+        .map(|r| v[r] - alpha / w[r] * q_times(&h, &gamma, r))
+        .collect();
+    let mut m = vec![0.0; n];
+    m[1..n - 1].copy_from_slice(&gamma);
+    (g, m)
+}
+
+/// The profile smoothed along its **arc length**: with `s` the chord length along the points,
+/// `y(s)` and `z(s)` are each smoothed with length `length` (the same penalised form, now
+/// with weights and penalty in `s`), so the penalty is the curvature `∫ |r''(s)|² ds` of the
+/// curve itself and every part of the profile is treated alike whatever its slope. Smoothing
+/// `z(y)` instead penalises `z''(y)`, which is huge on a steep flange: there the spline
+/// trades a small vertical error for a large lateral one and moves the flange (the S1002
+/// flange back moves by about 3 mm at L = 1 mm). `length = 0` returns the profile as it is.
+/// An error when the smoothed points no longer have strictly increasing `y` (the length
+/// folds the curve; a smaller one will do).
+pub fn smooth_along_arc(profile: &Profile, length: f64) -> Result<Profile, InputError> {
+    if !(length.is_finite() && length >= 0.0) {
+        return Err(InputError::parameter(
+            "smoothing length",
+            length,
+            "must be a finite length >= 0 [m]",
+        ));
+    }
+    if length == 0.0 {
+        return Ok(profile.clone());
+    }
+    let (y, z) = (&profile.y, &profile.z);
+    if y.len() < 3 || y.len() != z.len() || !y.windows(2).all(|w| w[1] > w[0]) {
+        return Err(InputError::parameter(
+            "profile",
+            &profile.name,
+            "smoothing needs at least 3 points in strictly increasing y",
+        ));
+    }
+    let mut s = vec![0.0; y.len()];
+    for i in 1..y.len() {
+        s[i] = s[i - 1] + (y[i] - y[i - 1]).hypot(z[i] - z[i - 1]);
+    }
+    let (ys, _) = smoothing_values(&s, y, length);
+    let (zs, _) = smoothing_values(&s, z, length);
+    if let Some(i) = (1..ys.len()).find(|&i| ys[i] <= ys[i - 1]) {
+        return Err(InputError::parameter(
+            "smoothing length",
+            length,
+            format!(
+                "folds profile {} near y = {:.2} mm (the smoothed curve turns back); use a smaller length",
+                profile.name,
+                ys[i] * 1e3
+            ),
+        ));
+    }
+    Ok(Profile {
+        y: ys,
+        z: zs,
+        name: format!("{} (smoothed along its arc, L = {length} m)", profile.name),
+        ..profile.clone()
     })
 }
 
@@ -305,5 +367,80 @@ mod tests {
             let msg = smooth(&p, bad).unwrap_err().to_string();
             assert!(msg.contains("smoothing length"), "{msg}");
         }
+    }
+
+    /// Largest distance of the points of `smoothed` from the polyline of `original`, and
+    /// the index of the point where it is.
+    fn distance_from(original: &Profile, smoothed: &Profile) -> (f64, usize) {
+        let mut worst = (0.0, 0);
+        let (lo, hi) = (
+            original.y[0] + 2e-3,
+            original.y[original.y.len() - 1] - 2e-3,
+        );
+        for (k, (y, z)) in smoothed.y.iter().zip(&smoothed.z).enumerate() {
+            if *y < lo || *y > hi {
+                continue;
+            }
+            let mut best = f64::INFINITY;
+            for i in 1..original.y.len() {
+                let (ay, az) = (original.y[i - 1], original.z[i - 1]);
+                let (dy, dz) = (original.y[i] - ay, original.z[i] - az);
+                let t = (((y - ay) * dy + (z - az) * dz) / (dy * dy + dz * dz)).clamp(0.0, 1.0);
+                best = best.min((y - ay - t * dy).hypot(z - az - t * dz));
+            }
+            if best > worst.0 {
+                worst = (best, k);
+            }
+        }
+        worst
+    }
+
+    /// S1002 at L = 1 mm, 2 mm away from the profile's ends: smoothing z(y) moves the
+    /// curve by up to 0.13 mm (at the flange tip, y = -38 mm, where its slope turns fast),
+    /// smoothing along the arc by 0.012 mm; the tread is kept by both.
+    #[test]
+    fn arc_length_smoothing_keeps_the_flange_shape() {
+        let wheel = crate::profile::s1002::s1002();
+        let by_height = smoothed_profile(&wheel, 1e-3).unwrap();
+        let by_arc = smooth_along_arc(&wheel, 1e-3).unwrap();
+        let (height, _) = distance_from(&wheel, &by_height);
+        let (arc, at) = distance_from(&wheel, &by_arc);
+        assert!(
+            height > 1e-4,
+            "z(y) smoothing moved the curve by {height} m"
+        );
+        assert!(
+            arc < 2e-5 && arc < 0.2 * height,
+            "arc smoothing moved it by {arc} m at y = {}",
+            by_arc.y[at]
+        );
+        let tread = |p: &Profile| p.spline().eval(0.0).z;
+        assert!((tread(&by_arc) - tread(&wheel)).abs() < 1e-5);
+    }
+
+    #[test]
+    fn arc_length_smoothing_removes_noise_and_keeps_a_circle() {
+        // A circular arc of radius 0.3 m with 10 µm noise on z; y strictly increasing.
+        let n = 400;
+        let y: Vec<f64> = (0..n).map(|i| -0.04 + i as f64 * 2e-4).collect();
+        let e = noise(n, 7);
+        let exact = |t: f64| 0.3 - (0.09 - t * t).sqrt();
+        let z: Vec<f64> = y
+            .iter()
+            .zip(&e)
+            .map(|(t, e)| exact(*t) + 1e-5 * e)
+            .collect();
+        let p = profile(y, z);
+        let s = smooth_along_arc(&p, 2e-3).unwrap();
+        let worst =
+            s.y.iter()
+                .zip(&s.z)
+                .skip(20)
+                .take(n - 40)
+                .map(|(t, z)| (z - exact(*t)).abs())
+                .fold(0.0, f64::max);
+        assert!(worst < 3e-6, "{worst}");
+        assert_eq!(smooth_along_arc(&p, 0.0).unwrap(), p);
+        assert!(smooth_along_arc(&p, -1.0).is_err());
     }
 }

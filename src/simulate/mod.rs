@@ -10,7 +10,7 @@ use crate::classify::{
 };
 use crate::contact::{ContactLaw, ContactModel, Material};
 use crate::error::InputError;
-use crate::geometry::{ContactPair, ContactTables, ElasticSettings, TableGrid};
+use crate::geometry::{ContactPair, ContactTables, ElasticSettings, GeometryError, TableGrid};
 use crate::integrate::Rk4;
 use crate::model::conical::ConicalLaw;
 use crate::model::stationary::{stationary_state, StationaryError};
@@ -115,33 +115,62 @@ pub struct Simulation {
     pub batch_precision: Precision,
     /// Early stop for the batch engine's runs (default on; see [`RunCase::early_stop`]).
     pub batch_early_stop: bool,
+    /// Why the contact tables end short of the standard ±15 mm, when they do.
+    pub table_note: Option<String>,
 }
 
+/// Lateral step of the contact tables [m].
+const TABLE_STEP_M: f64 = 1e-4;
+
+/// Narrowest lateral range of the contact tables a vehicle may have [m]: profiles whose
+/// contact search fails nearer the centre are refused.
+const MIN_TABLE_Y_M: f64 = 0.006;
+
 impl Simulation {
-    /// Builds the contact tables of `pair` (±15 mm × 0.1 mm × 9 yaws) for `vehicle`.
+    /// Builds the contact tables of `pair` (±15 mm × 0.1 mm × 9 yaws, narrower where the
+    /// contact search fails short of 15 mm: see [`Simulation::table_note`]) for `vehicle`.
     pub fn new(vehicle: Vehicle, pair: &ContactPair) -> Result<Simulation, InputError> {
         let c = &vehicle.contact;
         let layout = Layout::of(&vehicle)?;
         let wheel_load = static_wheel_load(&layout);
-        let grid = TableGrid::standard();
         // The conical law does not use the profiles' contact: their rigid tables give only
         // the run's lateral and yaw limits.
         let model = match c.law {
             ContactLaw::Conical => ContactModel::Rigid,
             ContactLaw::Tables => c.contact_model,
         };
-        let tables = match model {
-            ContactModel::Rigid => ContactTables::build(pair, &grid),
+        let build = |grid: &TableGrid| match model {
+            ContactModel::Rigid => ContactTables::build(pair, grid),
             ContactModel::Elastic => {
                 let material = Material::from_shear_modulus(c.shear_modulus_pa, c.poisson_ratio);
                 ContactTables::build_elastic(
                     pair,
-                    &grid,
+                    grid,
                     &ElasticSettings {
                         region: c.patch_region,
                         ..ElasticSettings::new(material, wheel_load)
                     },
                 )
+            }
+        };
+        // Where the profiles stop overlapping inside the standard ±15 mm (a wide gauge with
+        // narrow flange backs: the flange has climbed the rail by then), the tables end one
+        // step short of it; runs that reach the end stop as unbounded.
+        let mut grid = TableGrid::standard();
+        let mut table_note = None;
+        let tables = loop {
+            match build(&grid) {
+                Err(GeometryError::NoOverlap { y_rel, .. } | GeometryError::NoConvergence { y_rel, .. })
+                    if y_rel.abs() - TABLE_STEP_M >= MIN_TABLE_Y_M =>
+                {
+                    let y_max = ((y_rel.abs() / TABLE_STEP_M).round() - 1.0) * TABLE_STEP_M;
+                    grid = TableGrid::symmetric(y_max, TABLE_STEP_M, grid.yaws[grid.yaws.len() - 1], grid.yaws.len());
+                    table_note = Some(format!(
+                        "contact tables end at y_rel = ±{:.1} mm: beyond, the contact search fails (the flange has climbed the rail)",
+                        y_max * 1e3
+                    ));
+                }
+                other => break other,
             }
         }
         .map_err(|e| InputError::parameter("contact tables", &pair.wheel_name, e.to_string()))?;
@@ -162,30 +191,49 @@ impl Simulation {
             vehicle,
             batch_precision: Precision::F64,
             batch_early_stop: true,
+            table_note,
         })
     }
 
-    /// `vehicle` on the wheel and rail `wheel`, `rail` (built-in names or files), placed with
-    /// the vehicle's track geometry (gauge, its depth, rail inclination, flange backs, r0).
+    /// `vehicle` on the wheel and rail `wheel`, `rail` (built-in names or files), smoothed as
+    /// the vehicle's `[smoothing]` says and placed with the vehicle's track geometry (gauge,
+    /// its depth, rail inclination, flange backs, r0): [`Simulation::pair_of`].
     pub fn from_profiles(
         vehicle: Vehicle,
         wheel: &str,
         rail: &str,
     ) -> Result<Simulation, InputError> {
+        let pair = Simulation::pair_of(&vehicle, wheel, rail, crate::geometry::RollModel::Rigid)?;
+        Simulation::new(vehicle, &pair)
+    }
+
+    /// The wheel/rail pair of `vehicle` on the profiles `wheel`, `rail` (built-in names or
+    /// files), each smoothed as the vehicle's `[smoothing]` says, placed with the vehicle's
+    /// track geometry and the roll convention `roll`.
+    pub fn pair_of(
+        vehicle: &Vehicle,
+        wheel: &str,
+        rail: &str,
+        roll: crate::geometry::RollModel,
+    ) -> Result<ContactPair, InputError> {
         use crate::geometry::TrackLayout;
-        use crate::profile::{resolve, ProfileKind};
-        let wheel = resolve(wheel, ProfileKind::Wheel)?;
-        let rail = resolve(rail, ProfileKind::Rail)?;
+        use crate::profile::{resolve, smooth_along_arc, ProfileKind};
+        let smoothing = vehicle.smoothing;
+        let wheel = smooth_along_arc(
+            &resolve(wheel, ProfileKind::Wheel)?,
+            smoothing.wheel_length_m,
+        )?;
+        let rail = smooth_along_arc(&resolve(rail, ProfileKind::Rail)?, smoothing.rail_length_m)?;
         let g = &vehicle.track_geometry;
         let layout = TrackLayout {
             gauge: g.gauge_m,
             gauge_depth: g.gauge_measuring_depth_m,
             inclination: g.rail_inclination_ratio.atan(),
             flange_back: vehicle.wheelset.flange_back_spacing_m,
+            roll,
             ..TrackLayout::standard(vehicle.wheelset.nominal_rolling_radius_m)
         };
-        let pair = ContactPair::new(&wheel, &rail, layout)?;
-        Simulation::new(vehicle, &pair)
+        ContactPair::new(&wheel, &rail, layout)
     }
 
     /// The track quantities of `track` at `speed`.

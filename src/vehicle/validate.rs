@@ -83,6 +83,10 @@ impl Rule {
     }
 }
 
+/// Longest profile smoothing length accepted [m]: beyond it the spline flattens the flange
+/// itself (measured profiles are smoothed over 0.5-3 mm).
+pub const MAX_SMOOTHING_M: f64 = 0.01;
+
 /// Every numeric field with its dotted path and rule, in file order.
 fn numeric_fields(v: &Vehicle) -> Vec<(&'static str, f64, Rule)> {
     use Rule::*;
@@ -156,6 +160,16 @@ fn numeric_fields(v: &Vehicle) -> Vec<(&'static str, f64, Rule)> {
             "environment.gravity_m_per_s2",
             v.environment.gravity_m_per_s2,
             Positive,
+        ),
+        (
+            "smoothing.wheel_length_m",
+            v.smoothing.wheel_length_m,
+            closed(0.0, MAX_SMOOTHING_M),
+        ),
+        (
+            "smoothing.rail_length_m",
+            v.smoothing.rail_length_m,
+            closed(0.0, MAX_SMOOTHING_M),
         ),
     ];
     if let Some(t) = &v.track {

@@ -1,0 +1,221 @@
+//! `railstab sensitivity`: an ensemble of vehicles (see [`crate::sensitivity`]) — the
+//! critical speeds and conicities of every sample in `samples.csv` (written as it goes,
+//! resumable, shardable), their bands and Sobol indices in `summary.json`, the band and
+//! the ranking printed, and three SVGs: v_n and v_c against equivalent conicity, the
+//! indices, the distribution functions of v_n and v_c.
+
+use super::engine_args::BackendChoice;
+use crate::ensemble::{Backend, CpuBackend, Shard};
+use crate::error::InputError;
+use crate::gpu::{GpuBackend, GpuOptions};
+use crate::report::writer::{json_text, write_text};
+use crate::report::{svg, Panel, Series, Style};
+use crate::sensitivity::evaluate::BaseVehicle;
+use crate::sensitivity::run::{run, samples, RunOptions};
+use crate::sensitivity::spec::{Ensemble, Method};
+use crate::sensitivity::summary::{summarise, table, Summary};
+use crate::simulate::Simulation;
+use clap::Args;
+use std::path::PathBuf;
+
+/// Critical speeds of an ensemble of vehicles: band and global sensitivity indices.
+#[derive(Debug, Args)]
+pub struct SensitivityArgs {
+    /// Ensemble file (TOML: inputs, distributions, sampling, search); default: the built-in
+    /// HSFV1 straight-track tolerances (profiles/ensembles/hsfv1-straight.toml).
+    #[arg(long, value_name = "FILE")]
+    pub ensemble: Option<PathBuf>,
+    /// Vehicle every sample starts from (built-in name or file); default: the ensemble's.
+    #[arg(long)]
+    pub vehicle: Option<String>,
+    /// Base samples N (a Saltelli design runs N (d + 2)); default: the ensemble's.
+    #[arg(long, value_name = "N", value_parser = super::parse_count)]
+    pub samples: Option<usize>,
+    /// Seed of the design; default: the ensemble's.
+    #[arg(long, value_name = "S", value_parser = super::parse_count)]
+    pub seed: Option<usize>,
+    /// Sampling method; default: the ensemble's.
+    #[arg(long, value_enum)]
+    pub method: Option<Method>,
+    /// Who runs each sample's simulations: cpu, or gpu (one batch per sample).
+    #[arg(long, value_enum, default_value_t = BackendChoice::Cpu)]
+    pub backend: BackendChoice,
+    /// CPU worker threads, one sample each (0 = one per core).
+    #[arg(long, default_value_t = 0, value_name = "N", value_parser = super::parse_count)]
+    pub threads: usize,
+    /// Keep the rows already in samples.csv (and in the shards' files in the output folder)
+    /// and run only the missing samples.
+    #[arg(long)]
+    pub resume: bool,
+    /// Run only shard K of N of the samples (every N-th), into samples.shard-K-of-N.csv; an
+    /// unsharded run with --resume then joins the shards and writes the summary.
+    #[arg(long, value_name = "K/N", allow_hyphen_values = true)]
+    pub shard: Option<Shard>,
+    /// Output folder (created if missing).
+    #[arg(short = 'o', long = "output", value_name = "DIR", default_value = ".")]
+    pub output: PathBuf,
+}
+
+/// The ensemble of `args`: its file or the built-in one, with the command line's overrides.
+pub fn ensemble_of(args: &SensitivityArgs) -> Result<Ensemble, InputError> {
+    let mut e = match &args.ensemble {
+        Some(path) => Ensemble::from_file(path)?,
+        None => Ensemble::built_in(),
+    };
+    if let Some(v) = &args.vehicle {
+        e.vehicle = Some(v.clone());
+    }
+    if let Some(n) = args.samples {
+        if n < 2 {
+            return Err(InputError::parameter("--samples", n, "must be at least 2"));
+        }
+        e.sampling.samples = n;
+    }
+    if let Some(seed) = args.seed {
+        e.sampling.seed = seed as u64;
+    }
+    if let Some(m) = args.method {
+        e.sampling.method = m;
+    }
+    Ok(e)
+}
+
+pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
+    let ensemble = ensemble_of(args)?;
+    let vehicle = ensemble.vehicle.clone().unwrap_or_else(|| "hsfv1".into());
+    let (text, file) = crate::vehicle::Vehicle::source(&vehicle)?;
+    let base = BaseVehicle { text, file };
+    let (design, saltelli) = samples(&ensemble)?;
+    let shard = args.shard.unwrap_or_else(Shard::all);
+    eprintln!(
+        "sensitivity: {} — {} inputs, {} samples ({}{}), vehicle {vehicle}",
+        ensemble.name,
+        ensemble.inputs.len(),
+        design.len(),
+        format!("{:?}", ensemble.sampling.method).to_lowercase(),
+        saltelli.map_or(String::new(), |(n, d)| format!(
+            ", N = {n} x (d + 2 = {})",
+            d + 2
+        )),
+    );
+    let choice = args.backend;
+    let factory = move |sim: Simulation| -> anyhow::Result<Box<dyn Backend>> {
+        Ok(match choice {
+            BackendChoice::Gpu => Box::new(GpuBackend::new(sim, GpuOptions::default())?),
+            _ => Box::new(CpuBackend::new(sim, 1)),
+        })
+    };
+    let options = RunOptions {
+        threads: args.threads,
+        resume: args.resume,
+        shard,
+        output: args.output.clone(),
+        progress: true,
+    };
+    let (outputs, path) = run(&ensemble, &base, &design, &factory, &options)?;
+    eprintln!("wrote {}", path.display());
+    if shard != Shard::all() {
+        eprintln!("sharded run: join the shards with the same command, unsharded, with --resume");
+        return Ok(());
+    }
+    let summary = summarise(&ensemble, &vehicle, &outputs, design.len(), saltelli);
+    let json = args.output.join("summary.json");
+    write_text(&json, &json_text(&summary))?;
+    eprintln!("wrote {}", json.display());
+    for (name, panels, columns) in plots(&summary, &outputs) {
+        let path = args.output.join(name);
+        svg::write(&path, &panels, columns).map_err(|e| InputError::io(&path, e))?;
+        eprintln!("wrote {}", path.display());
+    }
+    print!("{}", table(&summary));
+    Ok(())
+}
+
+/// The SVGs: file name, panels, columns.
+fn plots(
+    summary: &Summary,
+    outputs: &std::collections::BTreeMap<usize, crate::sensitivity::evaluate::SampleOutputs>,
+) -> Vec<(&'static str, Vec<Panel>, usize)> {
+    let against = |read: fn(&crate::sensitivity::evaluate::SampleOutputs) -> Option<f64>| {
+        outputs
+            .values()
+            .filter_map(|o| Some((o.conicity[2]?, read(o)?)))
+            .collect::<Vec<_>>()
+    };
+    let conicity = Panel::new(
+        "Critical speeds against equivalent conicity",
+        "tan γe at 3 mm (EN 15302)",
+        "speed [m/s]",
+    )
+    .with(Series::new("v_n", against(|o| o.v_n_mps), Style::Markers))
+    .with(Series::new(
+        "v_c",
+        against(|o| o.v_c_mps),
+        Style::Symbols(crate::report::Symbol::Diamond),
+    ));
+    let cdf = |read: fn(&crate::sensitivity::evaluate::SampleOutputs) -> Option<f64>| {
+        let mut x: Vec<f64> = outputs.values().filter_map(read).collect();
+        x.sort_by(f64::total_cmp);
+        let n = x.len() as f64;
+        let mut points = Vec::new();
+        for (i, v) in x.iter().enumerate() {
+            points.push((*v, i as f64 / n));
+            points.push((*v, (i + 1) as f64 / n));
+        }
+        points
+    };
+    let distribution = Panel::new(
+        "Distribution of the critical speeds over the ensemble",
+        "speed [m/s]",
+        "fraction of samples below",
+    )
+    .with(Series::new("v_n", cdf(|o| o.v_n_mps), Style::Line))
+    .with(Series::new("v_c", cdf(|o| o.v_c_mps), Style::Dashed));
+    let mut plots = vec![
+        ("sensitivity_conicity.svg", vec![conicity], 1),
+        ("sensitivity_cdf.svg", vec![distribution], 1),
+    ];
+    let index_panels: Vec<Panel> = ["v_n_mps", "v_c_mps"]
+        .iter()
+        .filter_map(|output| {
+            let per_input = summary.indices.get(*output)?;
+            let bar = |k: usize, value: Option<f64>, offset: f64| {
+                value.map(|v| vec![(k as f64 + 1.0 + offset, 0.0), (k as f64 + 1.0 + offset, v)])
+            };
+            let mut series = Vec::new();
+            for (k, i) in per_input.iter().enumerate() {
+                if let Some(p) = bar(k, i.total, 0.1) {
+                    series.push(Series::new(
+                        if k == 0 { "S_T (total)" } else { "" },
+                        p,
+                        Style::Line,
+                    ));
+                }
+                if let Some(p) = bar(k, i.first_order, -0.1) {
+                    series.push(Series::new(
+                        if k == 0 { "S (first order)" } else { "" },
+                        p,
+                        Style::Dashed,
+                    ));
+                }
+            }
+            let names: Vec<String> = per_input
+                .iter()
+                .enumerate()
+                .map(|(k, i)| format!("{} {}", k + 1, i.input))
+                .collect();
+            Some(
+                Panel::new(
+                    format!("Sobol indices of {output}"),
+                    format!("input: {}", names.join(", ")),
+                    "index",
+                )
+                .with_all(series),
+            )
+        })
+        .collect();
+    if !index_panels.is_empty() {
+        plots.push(("sensitivity_indices.svg", index_panels, 1));
+    }
+    plots
+}

@@ -1,0 +1,355 @@
+//! The ensemble run: the design's samples ([`samples`]), each evaluated on its own
+//! ([`super::evaluate`]) on all CPU cores, and `samples.csv` written a row per finished sample
+//! as it goes. A run with `resume` keeps the rows already written (in `samples.csv` and in
+//! the shards' `samples.shard-K-of-N.csv` of the output folder) after checking each against
+//! the design, and runs only the missing samples; a shard runs every N-th sample.
+
+use super::evaluate::{evaluate, BackendFactory, BaseVehicle, SampleOutputs};
+use super::indices::SaltelliDesign;
+use super::sampling::{full_grid, Sampler};
+use super::spec::{Ensemble, Method, Value};
+use crate::ensemble::progress::Progress;
+use crate::ensemble::Shard;
+use crate::error::InputError;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// One sample of the design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// 0-based index in the design.
+    pub index: usize,
+    /// Where it sits in Saltelli's design: `A`, `B`, `AB:<input>`; `grid` for a grid.
+    pub block: String,
+    /// The input values, one per input.
+    pub values: Vec<Value>,
+}
+
+/// `(N, d)` of a Saltelli design: base samples and inputs.
+pub type SaltelliShape = (usize, usize);
+
+/// The design of `ensemble`: its samples, and the shape of a Saltelli design (None: a grid).
+pub fn samples(ensemble: &Ensemble) -> Result<(Vec<Sample>, Option<SaltelliShape>), InputError> {
+    let d = ensemble.inputs.len();
+    let s = &ensemble.sampling;
+    let values_of = |unit: &[f64]| -> Vec<Value> {
+        ensemble
+            .inputs
+            .iter()
+            .zip(unit)
+            .map(|(input, &u)| input.value_at(u))
+            .collect()
+    };
+    if s.method == Method::Grid {
+        let levels: Vec<usize> = ensemble
+            .inputs
+            .iter()
+            .map(|i| i.grid_levels(s.levels))
+            .collect();
+        let total: usize = levels.iter().product();
+        if total > 1 << 20 {
+            return Err(InputError::parameter(
+                "sampling.levels",
+                s.levels,
+                format!("the grid would hold {total} samples (at most 1048576)"),
+            ));
+        }
+        let points = full_grid(&levels);
+        let samples = points
+            .iter()
+            .enumerate()
+            .map(|(index, unit)| Sample {
+                index,
+                block: "grid".into(),
+                values: values_of(unit),
+            })
+            .collect();
+        return Ok((samples, None));
+    }
+    let sampler = match s.method {
+        Method::Lhs => Sampler::LatinHypercube,
+        _ => Sampler::Sobol,
+    };
+    let design = SaltelliDesign::new(s.samples, d, s.seed, sampler)
+        .map_err(|e| InputError::parameter("sampling", s.samples, e.to_string()))?;
+    let points = design.points();
+    let n = s.samples;
+    let samples = points
+        .iter()
+        .enumerate()
+        .map(|(index, unit)| {
+            let block = match index / n {
+                0 => "A".to_string(),
+                1 => "B".to_string(),
+                k => format!("AB:{}", ensemble.inputs[k - 2].name),
+            };
+            Sample {
+                index,
+                block,
+                values: values_of(unit),
+            }
+        })
+        .collect();
+    Ok((samples, Some((n, d))))
+}
+
+/// Options of an ensemble run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// CPU threads (0: one per core).
+    pub threads: usize,
+    pub resume: bool,
+    pub shard: Shard,
+    pub output: PathBuf,
+    pub progress: bool,
+}
+
+/// The output columns after the inputs.
+const OUTPUT_COLUMNS: [&str; 11] = [
+    "v_c_mps",
+    "f_c_hz",
+    "v_n_mps",
+    "v_s_mps",
+    "class_at_v_n",
+    "conicity_1mm",
+    "conicity_2mm",
+    "conicity_3mm",
+    "runs",
+    "ok",
+    "note",
+];
+
+/// The header of `samples.csv` for `ensemble`.
+pub fn header(ensemble: &Ensemble) -> Vec<String> {
+    let mut h = vec!["sample".to_string(), "block".to_string()];
+    h.extend(ensemble.inputs.iter().map(|i| i.name.clone()));
+    h.extend(OUTPUT_COLUMNS.iter().map(|c| c.to_string()));
+    h
+}
+
+fn cell(x: Option<f64>) -> String {
+    x.map_or(String::new(), |x| x.to_string())
+}
+
+/// One row of `samples.csv`.
+pub fn row(sample: &Sample, out: &SampleOutputs) -> Vec<String> {
+    let mut r = vec![sample.index.to_string(), sample.block.clone()];
+    r.extend(sample.values.iter().map(|v| v.to_string()));
+    r.extend([
+        cell(out.v_c_mps),
+        cell(out.f_c_hz),
+        cell(out.v_n_mps),
+        cell(out.v_s_mps),
+        out.class_at_v_n.clone().unwrap_or_default(),
+        cell(out.conicity[0]),
+        cell(out.conicity[1]),
+        cell(out.conicity[2]),
+        out.runs.to_string(),
+        out.ok.to_string(),
+        out.note.clone().unwrap_or_default(),
+    ]);
+    r
+}
+
+/// Reads the outputs of one row written by [`row`], checking its inputs against `sample`.
+fn parse_row(
+    record: &csv::StringRecord,
+    sample: &Sample,
+    file: &Path,
+    line: usize,
+) -> Result<SampleOutputs, InputError> {
+    let d = sample.values.len();
+    for (k, value) in sample.values.iter().enumerate() {
+        let got = record.get(2 + k).unwrap_or("");
+        if got != value.to_string() {
+            return Err(InputError::field(
+                file.display().to_string(),
+                line,
+                format!("sample {} input {}", sample.index, k + 1),
+                got,
+                format!("the design gives {value}: this file was written for another ensemble, sample size or seed"),
+            ));
+        }
+    }
+    let at = |k: usize| record.get(2 + d + k).unwrap_or("");
+    let num = |k: usize| -> Result<Option<f64>, InputError> {
+        let t = at(k);
+        if t.is_empty() {
+            return Ok(None);
+        }
+        t.parse::<f64>().map(Some).map_err(|_| {
+            InputError::field(
+                file.display().to_string(),
+                line,
+                OUTPUT_COLUMNS[k],
+                t,
+                "not a number",
+            )
+        })
+    };
+    let text = |k: usize| Some(at(k).to_string()).filter(|t| !t.is_empty());
+    Ok(SampleOutputs {
+        v_c_mps: num(0)?,
+        f_c_hz: num(1)?,
+        v_n_mps: num(2)?,
+        v_s_mps: num(3)?,
+        class_at_v_n: text(4),
+        conicity: [num(5)?, num(6)?, num(7)?],
+        runs: at(8).parse().unwrap_or(0),
+        ok: at(9) == "true",
+        note: text(10),
+    })
+}
+
+/// The rows already written for `samples` in `files` (those that exist), by sample index.
+fn read_done(
+    files: &[PathBuf],
+    header: &[String],
+    samples: &[Sample],
+) -> Result<BTreeMap<usize, SampleOutputs>, InputError> {
+    let mut done = BTreeMap::new();
+    for file in files.iter().filter(|f| f.exists()) {
+        let mut reader = csv::ReaderBuilder::new()
+            .flexible(true)
+            .from_path(file)
+            .map_err(|e| InputError::file(file.display().to_string(), e.to_string()))?;
+        let got: Vec<String> = reader
+            .headers()
+            .map_err(|e| InputError::file(file.display().to_string(), e.to_string()))?
+            .iter()
+            .map(String::from)
+            .collect();
+        if got != header {
+            return Err(InputError::file(
+                file.display().to_string(),
+                format!(
+                    "its header {} is not this ensemble's {}",
+                    got.join(","),
+                    header.join(",")
+                ),
+            ));
+        }
+        for (i, record) in reader.records().enumerate() {
+            let line = i + 2;
+            // An interrupted write leaves a short last row: it is run again.
+            let Ok(record) = record else { continue };
+            if record.len() != header.len() {
+                continue;
+            }
+            let index: usize = record[0].parse().map_err(|_| {
+                InputError::field(
+                    file.display().to_string(),
+                    line,
+                    "sample",
+                    &record[0],
+                    "not a sample index",
+                )
+            })?;
+            let sample = samples.get(index).ok_or_else(|| {
+                InputError::field(
+                    file.display().to_string(),
+                    line,
+                    "sample",
+                    index,
+                    "beyond the design",
+                )
+            })?;
+            done.insert(index, parse_row(&record, sample, file, line)?);
+        }
+    }
+    Ok(done)
+}
+
+/// The shard files `samples.shard-K-of-N.csv` in `dir`.
+fn shard_files(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut files: Vec<PathBuf> = entries
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("samples.shard-") && n.ends_with(".csv"))
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+/// Runs the samples of `samples` this run owns (the shard's, less those already written
+/// when resuming) into `samples.csv` (shard in its name); every owned sample's outputs, by
+/// index, and the file.
+pub fn run(
+    ensemble: &Ensemble,
+    base: &BaseVehicle,
+    samples: &[Sample],
+    backend: &BackendFactory<'_>,
+    options: &RunOptions,
+) -> anyhow::Result<(BTreeMap<usize, SampleOutputs>, PathBuf)> {
+    std::fs::create_dir_all(&options.output).map_err(|e| InputError::io(&options.output, e))?;
+    let path = options.output.join(options.shard.file_name("samples.csv"));
+    let header = header(ensemble);
+    let owned: Vec<&Sample> = samples
+        .iter()
+        .filter(|s| options.shard.contains(s.index))
+        .collect();
+    let mut done = if options.resume {
+        let mut files = vec![path.clone()];
+        if options.shard == Shard::all() {
+            files.extend(shard_files(&options.output));
+        }
+        read_done(&files, &header, samples)?
+    } else {
+        BTreeMap::new()
+    };
+    done.retain(|i, _| options.shard.contains(*i));
+    let pending: Vec<&Sample> = owned
+        .iter()
+        .copied()
+        .filter(|s| !done.contains_key(&s.index))
+        .collect();
+    // The file is rewritten from the rows kept, then each finished sample is appended.
+    let mut file = std::fs::File::create(&path).map_err(|e| InputError::io(&path, e))?;
+    let mut text = String::new();
+    let line = |fields: &[String]| {
+        let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
+        w.write_record(fields).expect("writes to memory");
+        String::from_utf8(w.into_inner().expect("in memory")).expect("utf-8")
+    };
+    text.push_str(&line(&header));
+    for (i, out) in &done {
+        text.push_str(&line(&row(&samples[*i], out)));
+    }
+    file.write_all(text.as_bytes())
+        .map_err(|e| InputError::io(&path, e))?;
+    let progress = Progress::new("sensitivity", owned.len(), done.len(), options.progress);
+    let writer = Mutex::new((file, Vec::<(usize, SampleOutputs)>::new()));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()?;
+    let result: Result<(), InputError> = pool.install(|| {
+        pending.par_iter().try_for_each(|sample| {
+            let out = evaluate(ensemble, base, &sample.values, backend);
+            let text = line(&row(sample, &out));
+            let mut guard = writer.lock().expect("the writer is not poisoned");
+            guard
+                .0
+                .write_all(text.as_bytes())
+                .and_then(|_| guard.0.flush())
+                .map_err(|e| InputError::io(&path, e))?;
+            guard.1.push((sample.index, out));
+            progress.inc();
+            Ok(())
+        })
+    });
+    progress.finish();
+    result?;
+    let (_, new) = writer.into_inner().expect("the writer is not poisoned");
+    done.extend(new);
+    Ok((done, path))
+}
