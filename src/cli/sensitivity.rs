@@ -13,7 +13,7 @@ use crate::report::{svg, Panel, Series, Style};
 use crate::sensitivity::evaluate::BaseVehicle;
 use crate::sensitivity::run::{run, samples, RunOptions};
 use crate::sensitivity::spec::{Ensemble, Method};
-use crate::sensitivity::summary::{summarise, table, Summary};
+use crate::sensitivity::summary::{summarise, table, InputIndices, Summary};
 use crate::simulate::Simulation;
 use clap::Args;
 use std::path::PathBuf;
@@ -85,6 +85,7 @@ pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
     let vehicle = ensemble.vehicle.clone().unwrap_or_else(|| "hsfv1".into());
     let (text, file) = crate::vehicle::Vehicle::source(&vehicle)?;
     let base = BaseVehicle { text, file };
+    crate::sensitivity::evaluate::check(&ensemble, &base)?;
     let (design, saltelli) = samples(&ensemble)?;
     let shard = args.shard.unwrap_or_else(Shard::all);
     eprintln!(
@@ -179,26 +180,40 @@ fn plots(
         .iter()
         .filter_map(|output| {
             let per_input = summary.indices.get(*output)?;
-            let bar = |k: usize, value: Option<f64>, offset: f64| {
-                value.map(|v| vec![(k as f64 + 1.0 + offset, 0.0), (k as f64 + 1.0 + offset, v)])
+            // Bars side by side per input (S left, S_T right), whiskers for the intervals.
+            let at = |k: usize, offset: f64| k as f64 + 1.0 + offset;
+            let bars = |offset: f64, value: fn(&InputIndices) -> Option<f64>| -> Vec<(f64, f64)> {
+                per_input
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(k, i)| Some((at(k, offset), value(i)?)))
+                    .collect()
             };
-            let mut series = Vec::new();
-            for (k, i) in per_input.iter().enumerate() {
-                if let Some(p) = bar(k, i.total, 0.1) {
-                    series.push(Series::new(
-                        if k == 0 { "S_T (total)" } else { "" },
-                        p,
-                        Style::Line,
-                    ));
-                }
-                if let Some(p) = bar(k, i.first_order, -0.1) {
-                    series.push(Series::new(
-                        if k == 0 { "S (first order)" } else { "" },
-                        p,
-                        Style::Dashed,
-                    ));
-                }
-            }
+            let whiskers =
+                |offset: f64, ci: fn(&InputIndices) -> Option<(f64, f64)>| -> Vec<(f64, f64)> {
+                    per_input
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(k, i)| ci(i).map(|(lo, hi)| (k, lo, hi)))
+                        .flat_map(|(k, lo, hi)| {
+                            [
+                                (at(k, offset), lo),
+                                (at(k, offset), hi),
+                                (f64::NAN, f64::NAN),
+                            ]
+                        })
+                        .collect()
+                };
+            let series = vec![
+                Series::new(
+                    "S (first order)",
+                    bars(-0.17, |i| i.first_order),
+                    Style::Bars,
+                ),
+                Series::new("S_T (total)", bars(0.17, |i| i.total), Style::Bars),
+                companion(0, whiskers(-0.17, |i| i.first_order_ci)),
+                companion(1, whiskers(0.17, |i| i.total_ci)),
+            ];
             let names: Vec<String> = per_input
                 .iter()
                 .enumerate()
@@ -208,7 +223,7 @@ fn plots(
                 Panel::new(
                     format!("Sobol indices of {output}"),
                     format!("input: {}", names.join(", ")),
-                    "index",
+                    format!("index ({:.0} % intervals)", 100.0 * summary.confidence),
                 )
                 .with_all(series),
             )
@@ -218,4 +233,12 @@ fn plots(
         plots.push(("sensitivity_indices.svg", index_panels, 1));
     }
     plots
+}
+
+/// A line drawn in the colour of series `of`, without a legend entry.
+fn companion(of: usize, points: Vec<(f64, f64)>) -> Series {
+    Series {
+        companion_of: Some(of),
+        ..Series::new(String::new(), points, Style::Line)
+    }
 }

@@ -14,7 +14,12 @@ pub enum Style {
     Markers,
     /// Unjoined points drawn as a symbol.
     Symbols(Symbol),
+    /// A bar from 0 to each point's y, [`BAR_WIDTH`] wide in x units, centred on its x.
+    Bars,
 }
+
+/// Width of a [`Style::Bars`] bar in the x axis's units.
+pub const BAR_WIDTH: f64 = 0.3;
 
 /// A point symbol.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -164,6 +169,10 @@ fn ranges(panel: &Panel) -> ((f64, f64), (f64, f64)) {
             r
         }
     };
+    if panel.series.iter().any(|s| s.style == Style::Bars) {
+        x = (x.0 - BAR_WIDTH, x.1 + BAR_WIDTH);
+        y = (y.0.min(0.0), y.1.max(0.0));
+    }
     let (x, y) = (fix(x), fix(y));
     let pad = 0.05 * (y.1 - y.0);
     (x, (y.0 - pad, y.1 + pad))
@@ -267,6 +276,12 @@ fn render_panel(out: &mut String, panel: &Panel, ox: f64, oy: f64) {
         row += 1.0;
         if let Style::Symbols(symbol) = series.style {
             draw_symbol(out, symbol, lx + 10.0, ly, colour);
+        } else if series.style == Style::Bars {
+            let _ = writeln!(
+                out,
+                r#"<rect x="{lx}" y="{}" width="20" height="8" fill="{colour}"/>"#,
+                ly - 4.0
+            );
         } else {
             let dash = if series.style == Style::Dashed {
                 r#" stroke-dasharray="6,4""#
@@ -366,6 +381,21 @@ fn draw_series(
         for &(x, y) in &series.points {
             if x.is_finite() && y.is_finite() {
                 draw_symbol(out, symbol, sx(x), sy(y), colour);
+            }
+        }
+        return;
+    }
+    if series.style == Style::Bars {
+        for &(x, y) in &series.points {
+            if x.is_finite() && y.is_finite() {
+                let (left, right) = (sx(x - 0.5 * BAR_WIDTH), sx(x + 0.5 * BAR_WIDTH));
+                let (top, bottom) = (sy(y.max(0.0)), sy(y.min(0.0)));
+                let _ = writeln!(
+                    out,
+                    r#"<rect class="bar" x="{left:.2}" y="{top:.2}" width="{:.2}" height="{:.2}" fill="{colour}" fill-opacity="0.8"/>"#,
+                    right - left,
+                    bottom - top
+                );
             }
         }
         return;

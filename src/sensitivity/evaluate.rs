@@ -16,7 +16,9 @@
 
 use super::spec::{Ensemble, Target, Value};
 use crate::analysis::critical::is_hunting;
-use crate::analysis::linear::{critical_speed, stationary_jacobian, CriticalSpeedOptions};
+use crate::analysis::linear::{
+    critical_speed, stability_scan, stationary_jacobian, CriticalSpeedOptions,
+};
 use crate::classify::RunClass;
 use crate::ensemble::{parse_range, Backend, Case, CaseGrid, Summary};
 use crate::geometry::{delta_r_function, equivalent_conicity, RollModel};
@@ -43,6 +45,10 @@ pub struct SampleOutputs {
     pub f_c_hz: Option<f64>,
     pub v_n_mps: Option<f64>,
     pub v_s_mps: Option<f64>,
+    /// The stationary solution is stable at the top of the search: v_c lies above it.
+    pub v_c_above_range: bool,
+    /// The run at the top of the search settles: v_n lies above it.
+    pub v_n_above_range: bool,
     /// The class of the run at v_n (`periodic`, `unbounded`, ...).
     pub class_at_v_n: Option<String>,
     /// tan γe at [`CONICITY_AMPLITUDES_M`].
@@ -95,6 +101,20 @@ fn setup(ensemble: &Ensemble, base: &BaseVehicle, values: &[Value]) -> Result<Sa
         rail,
         radius_m,
         cant,
+    })
+}
+
+/// Checks that the inputs of `ensemble` name values `base` has (or may have) and take the
+/// kind of value there: the sample at the middle of every range must give a valid vehicle.
+pub fn check(ensemble: &Ensemble, base: &BaseVehicle) -> Result<(), crate::error::InputError> {
+    let middle: Vec<Value> = ensemble.inputs.iter().map(|i| i.value_at(0.5)).collect();
+    setup(ensemble, base, &middle).map(|_| ()).map_err(|why| {
+        crate::error::InputError::file(
+            base.file.clone(),
+            format!(
+                "the ensemble's inputs at the middle of their ranges give no valid vehicle: {why}"
+            ),
+        )
     })
 }
 
@@ -164,7 +184,23 @@ pub fn evaluate(
             out.v_c_mps = Some(c.v_c_mps);
             out.f_c_hz = Some(c.mode.frequency_hz);
         }
-        Ok(None) => notes.push(format!("no v_c in {}..{} m/s", q.min_mps, q.max_mps)),
+        Ok(None) => {
+            let top = stability_scan(
+                |v| stationary_jacobian(&sim, &track, v),
+                &[q.max_mps],
+                &CriticalSpeedOptions::default(),
+            );
+            out.v_c_above_range =
+                matches!(top.as_deref(), Ok([p]) if p.growth_rate.is_some_and(|g| g < 0.0));
+            notes.push(if out.v_c_above_range {
+                format!("v_c above {} m/s", q.max_mps)
+            } else {
+                format!(
+                    "no v_c in {}..{} m/s (unstable at {} m/s)",
+                    q.min_mps, q.max_mps, q.max_mps
+                )
+            });
+        }
         Err(e) => notes.push(format!("v_c: {e}")),
     }
     match search_v_n(ensemble, &s, sim, backend) {
@@ -173,6 +209,7 @@ pub fn evaluate(
             out.v_n_mps = found.v_n_mps;
             out.v_s_mps = found.v_s_mps;
             out.class_at_v_n = found.class_at_v_n;
+            out.v_n_above_range = found.v_n_mps.is_none();
             if let Some(n) = found.note {
                 notes.push(n);
             }
@@ -241,7 +278,7 @@ fn search_v_n(
     let top = speeds.len() - 1;
     let mut note = None;
     let boundary = if !run(top)? {
-        note = Some(format!("stable up to {} m/s", speeds[top]));
+        note = Some(format!("v_n above {} m/s", speeds[top]));
         None
     } else {
         // Invariant: `hi` unstable; every index <= `lo` taken as stable (index 0 is run

@@ -108,11 +108,13 @@ pub struct RunOptions {
 }
 
 /// The output columns after the inputs.
-const OUTPUT_COLUMNS: [&str; 11] = [
+const OUTPUT_COLUMNS: [&str; 13] = [
     "v_c_mps",
     "f_c_hz",
     "v_n_mps",
     "v_s_mps",
+    "v_c_above_range",
+    "v_n_above_range",
     "class_at_v_n",
     "conicity_1mm",
     "conicity_2mm",
@@ -143,6 +145,8 @@ pub fn row(sample: &Sample, out: &SampleOutputs) -> Vec<String> {
         cell(out.f_c_hz),
         cell(out.v_n_mps),
         cell(out.v_s_mps),
+        out.v_c_above_range.to_string(),
+        out.v_n_above_range.to_string(),
         out.class_at_v_n.clone().unwrap_or_default(),
         cell(out.conicity[0]),
         cell(out.conicity[1]),
@@ -196,11 +200,13 @@ fn parse_row(
         f_c_hz: num(1)?,
         v_n_mps: num(2)?,
         v_s_mps: num(3)?,
-        class_at_v_n: text(4),
-        conicity: [num(5)?, num(6)?, num(7)?],
-        runs: at(8).parse().unwrap_or(0),
-        ok: at(9) == "true",
-        note: text(10),
+        v_c_above_range: at(4) == "true",
+        v_n_above_range: at(5) == "true",
+        class_at_v_n: text(6),
+        conicity: [num(7)?, num(8)?, num(9)?],
+        runs: at(10).parse().unwrap_or(0),
+        ok: at(11) == "true",
+        note: text(12),
     })
 }
 
