@@ -142,6 +142,8 @@ mod tests {
         "contact_law",
         "observe",
         "side",
+        "ensemble",
+        "table_cache",
     ];
 
     /// Every numeric option of every command takes a value written `-0.0045` or

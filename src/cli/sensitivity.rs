@@ -29,10 +29,10 @@ pub struct SensitivityArgs {
     #[arg(long)]
     pub vehicle: Option<String>,
     /// Base samples N (a Saltelli design runs N (d + 2)); default: the ensemble's.
-    #[arg(long, value_name = "N", value_parser = super::parse_count)]
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = super::parse_count)]
     pub samples: Option<usize>,
     /// Seed of the design; default: the ensemble's.
-    #[arg(long, value_name = "S", value_parser = super::parse_count)]
+    #[arg(long, value_name = "S", allow_hyphen_values = true, value_parser = super::parse_count)]
     pub seed: Option<usize>,
     /// Sampling method; default: the ensemble's.
     #[arg(long, value_enum)]
@@ -41,7 +41,13 @@ pub struct SensitivityArgs {
     #[arg(long, value_enum, default_value_t = BackendChoice::Cpu)]
     pub backend: BackendChoice,
     /// CPU worker threads, one sample each (0 = one per core).
-    #[arg(long, default_value_t = 0, value_name = "N", value_parser = super::parse_count)]
+    #[arg(
+        long,
+        default_value_t = 0,
+        value_name = "N",
+        allow_hyphen_values = true,
+        value_parser = super::parse_count
+    )]
     pub threads: usize,
     /// Keep the rows already in samples.csv (and in the shards' files in the output folder)
     /// and run only the missing samples.
@@ -54,6 +60,13 @@ pub struct SensitivityArgs {
     /// Output folder (created if missing).
     #[arg(short = 'o', long = "output", value_name = "DIR", default_value = ".")]
     pub output: PathBuf,
+    /// Folder of the cached contact tables, one file per distinct geometry, reused by later
+    /// runs (default: DIR/tables).
+    #[arg(long, value_name = "DIR")]
+    pub table_cache: Option<PathBuf>,
+    /// Build every sample's tables afresh, without a cache.
+    #[arg(long)]
+    pub no_table_cache: bool,
 }
 
 /// The ensemble of `args`: its file or the built-in one, with the command line's overrides.
@@ -84,7 +97,16 @@ pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
     let ensemble = ensemble_of(args)?;
     let vehicle = ensemble.vehicle.clone().unwrap_or_else(|| "hsfv1".into());
     let (text, file) = crate::vehicle::Vehicle::source(&vehicle)?;
-    let base = BaseVehicle { text, file };
+    let table_cache = (!args.no_table_cache).then(|| {
+        args.table_cache
+            .clone()
+            .unwrap_or_else(|| args.output.join("tables"))
+    });
+    let base = BaseVehicle {
+        text,
+        file,
+        table_cache,
+    };
     crate::sensitivity::evaluate::check(&ensemble, &base)?;
     let (design, saltelli) = samples(&ensemble)?;
     let shard = args.shard.unwrap_or_else(Shard::all);

@@ -53,7 +53,7 @@ pub struct TableSample<R> {
 }
 
 /// Contact tables flattened for the model: uniform grids in y_rel and yaw.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ModelTable<R> {
     pub y_min: R,
     pub y_step: R,

@@ -30,11 +30,13 @@ use crate::vehicle::Vehicle;
 /// The amplitudes of the equivalent conicity outputs [m].
 pub const CONICITY_AMPLITUDES_M: [f64; 3] = [1e-3, 2e-3, 3e-3];
 
-/// The vehicle file every sample starts from.
+/// The vehicle file every sample starts from, and where the samples' contact tables are
+/// cached (see [`crate::simulate::tables`]).
 #[derive(Debug, Clone)]
 pub struct BaseVehicle {
     pub text: String,
     pub file: String,
+    pub table_cache: Option<std::path::PathBuf>,
 }
 
 /// What one sample gave; `None` where an output could not be had (see `note`).
@@ -148,7 +150,8 @@ pub fn evaluate(
         Ok(c) => out.conicity = c,
         Err(why) => notes.push(format!("conicity: {why}")),
     }
-    let sim = match Simulation::from_profiles(s.vehicle.clone(), &s.wheel, &s.rail) {
+    let cache = base.table_cache.as_deref();
+    let sim = match Simulation::from_profiles_cached(s.vehicle.clone(), &s.wheel, &s.rail, cache) {
         Ok(sim) => sim,
         Err(e) => {
             out.note = Some(format!("tables: {e}"));

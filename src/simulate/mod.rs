@@ -8,9 +8,9 @@ use crate::classify::{
     classify_run, drop_early_tail, Classification, PeakTracker, SettleCriterion, SettleDetector,
     Tolerances, UnboundedReason,
 };
-use crate::contact::{ContactLaw, ContactModel, Material};
+use crate::contact::ContactLaw;
 use crate::error::InputError;
-use crate::geometry::{ContactPair, ContactTables, ElasticSettings, GeometryError, TableGrid};
+use crate::geometry::ContactPair;
 use crate::integrate::Rk4;
 use crate::model::conical::ConicalLaw;
 use crate::model::stationary::{stationary_state, StationaryError};
@@ -24,6 +24,7 @@ mod batch;
 pub(crate) mod fixtures;
 mod ramp;
 mod step;
+pub mod tables;
 
 pub use crate::integrate::{
     whole_steps, StepRule, StepSize, AUTO_STEP_FACTOR, DT_RANGE_S, MAX_AUTO_DT_S,
@@ -119,68 +120,23 @@ pub struct Simulation {
     pub table_note: Option<String>,
 }
 
-/// Lateral step of the contact tables [m].
-const TABLE_STEP_M: f64 = 1e-4;
-
-/// Narrowest lateral range of the contact tables a vehicle may have [m]: profiles whose
-/// contact search fails nearer the centre are refused.
-const MIN_TABLE_Y_M: f64 = 0.006;
-
 impl Simulation {
     /// Builds the contact tables of `pair` (±15 mm × 0.1 mm × 9 yaws, narrower where the
     /// contact search fails short of 15 mm: see [`Simulation::table_note`]) for `vehicle`.
     pub fn new(vehicle: Vehicle, pair: &ContactPair) -> Result<Simulation, InputError> {
-        let c = &vehicle.contact;
+        Simulation::with_table_cache(vehicle, pair, None)
+    }
+
+    /// [`Simulation::new`], reading the model table from the cache folder `cache` when it
+    /// holds the table of the same inputs, and writing it there otherwise (see
+    /// [`tables::model_table`]).
+    pub fn with_table_cache(
+        vehicle: Vehicle,
+        pair: &ContactPair,
+        cache: Option<&std::path::Path>,
+    ) -> Result<Simulation, InputError> {
         let layout = Layout::of(&vehicle)?;
-        let wheel_load = static_wheel_load(&layout);
-        // The conical law does not use the profiles' contact: their rigid tables give only
-        // the run's lateral and yaw limits.
-        let model = match c.law {
-            ContactLaw::Conical => ContactModel::Rigid,
-            ContactLaw::Tables => c.contact_model,
-        };
-        let build = |grid: &TableGrid| match model {
-            ContactModel::Rigid => ContactTables::build(pair, grid),
-            ContactModel::Elastic => {
-                let material = Material::from_shear_modulus(c.shear_modulus_pa, c.poisson_ratio);
-                ContactTables::build_elastic(
-                    pair,
-                    grid,
-                    &ElasticSettings {
-                        region: c.patch_region,
-                        ..ElasticSettings::new(material, wheel_load)
-                    },
-                )
-            }
-        };
-        // Where the profiles stop overlapping inside the standard ±15 mm (a wide gauge with
-        // narrow flange backs: the flange has climbed the rail by then), the tables end one
-        // step short of it; runs that reach the end stop as unbounded.
-        let mut grid = TableGrid::standard();
-        let mut table_note = None;
-        let tables = loop {
-            match build(&grid) {
-                Err(GeometryError::NoOverlap { y_rel, .. } | GeometryError::NoConvergence { y_rel, .. })
-                    if y_rel.abs() - TABLE_STEP_M >= MIN_TABLE_Y_M =>
-                {
-                    let y_max = ((y_rel.abs() / TABLE_STEP_M).round() - 1.0) * TABLE_STEP_M;
-                    grid = TableGrid::symmetric(y_max, TABLE_STEP_M, grid.yaws[grid.yaws.len() - 1], grid.yaws.len());
-                    table_note = Some(format!(
-                        "contact tables end at y_rel = ±{:.1} mm: beyond, the contact search fails (the flange has climbed the rail)",
-                        y_max * 1e3
-                    ));
-                }
-                other => break other,
-            }
-        }
-        .map_err(|e| InputError::parameter("contact tables", &pair.wheel_name, e.to_string()))?;
-        let table = ModelTable::build(
-            &tables,
-            c.shear_modulus_pa,
-            c.poisson_ratio,
-            wheel_load,
-            c.creep_patch,
-        )?;
+        let (table, table_note) = tables::model_table(&vehicle, &layout, pair, cache)?;
         Ok(Simulation {
             observed_wheelset: layout.leading_wheelset(),
             layout_f32: layout.convert(),
@@ -203,8 +159,19 @@ impl Simulation {
         wheel: &str,
         rail: &str,
     ) -> Result<Simulation, InputError> {
+        Simulation::from_profiles_cached(vehicle, wheel, rail, None)
+    }
+
+    /// [`Simulation::from_profiles`] with the model table from and to the cache folder
+    /// `cache` (see [`tables::model_table`]).
+    pub fn from_profiles_cached(
+        vehicle: Vehicle,
+        wheel: &str,
+        rail: &str,
+        cache: Option<&std::path::Path>,
+    ) -> Result<Simulation, InputError> {
         let pair = Simulation::pair_of(&vehicle, wheel, rail, crate::geometry::RollModel::Rigid)?;
-        Simulation::new(vehicle, &pair)
+        Simulation::with_table_cache(vehicle, &pair, cache)
     }
 
     /// The wheel/rail pair of `vehicle` on the profiles `wheel`, `rail` (built-in names or
