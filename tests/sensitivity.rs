@@ -158,6 +158,49 @@ fn a_gauge_grid_reproduces_conicity_at_each_gauge() {
     }
 }
 
+/// Words and profiles as inputs: the contact model by choice, the wheel smoothing length and
+/// the wheel profile by file or name; each sample runs with its own value.
+#[test]
+fn choices_profiles_and_smoothing_are_inputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let wheel = dir.path().join("s1002.csv");
+    let profile = railstab::profile::s1002::s1002();
+    let text: String = std::iter::once("y_mm,z_mm\n".to_string())
+        .chain(profile.y.iter().zip(&profile.z).map(|(y, z)| format!("{},{}\n", y * 1e3, z * 1e3)))
+        .collect();
+    std::fs::write(&wheel, text).unwrap();
+    let file = ensemble(
+        dir.path(),
+        &format!(
+            "[[input]]\nname = \"contact\"\nkey = \"contact.contact_model\"\nchoices = [\"elastic\", \"rigid\"]\n\n\
+             [[input]]\nname = \"smoothing\"\nkey = \"smoothing.wheel_length_m\"\nvalues = [0.0, 0.002]\n\n\
+             [[input]]\nname = \"wheel\"\nkey = \"wheel\"\nchoices = [\"s1002\", \"{}\"]",
+            wheel.display()
+        ),
+        "method = \"grid\"\nseed = 1",
+        QUICK_SEARCH,
+    );
+    ok(&["sensitivity", "--ensemble", &file, "-o", dir.path().to_str().unwrap()]);
+    let samples = rows(&dir.path().join("samples.csv"));
+    assert_eq!(samples.len(), 8);
+    assert!(samples.iter().all(|s| s["ok"] == "true"), "{samples:?}");
+    let v_c = |contact: &str, smoothing: &str, wheel: &str| -> String {
+        samples
+            .iter()
+            .find(|s| s["contact"] == contact && s["smoothing"] == smoothing && s["wheel"] == wheel)
+            .unwrap()["conicity_3mm"]
+            .clone()
+    };
+    // The contact model does not change the (rigid, EN 15302) conicity; smoothing does; the
+    // built-in profile and its points read from a file give the same.
+    assert_eq!(v_c("elastic", "0", "s1002"), v_c("rigid", "0", "s1002"));
+    assert_ne!(v_c("elastic", "0", "s1002"), v_c("elastic", "0.002", "s1002"));
+    let path = wheel.display().to_string();
+    let from_file = v_c("elastic", "0", &path).parse::<f64>().unwrap();
+    let built_in = v_c("elastic", "0", "s1002").parse::<f64>().unwrap();
+    assert!((from_file - built_in).abs() < 1e-3, "{from_file} {built_in}");
+}
+
 #[test]
 fn shards_joined_by_resume_give_the_unsharded_file() {
     let dir = tempfile::tempdir().unwrap();
