@@ -166,7 +166,13 @@ fn choices_profiles_and_smoothing_are_inputs() {
     let wheel = dir.path().join("s1002.csv");
     let profile = railstab::profile::s1002::s1002();
     let text: String = std::iter::once("y_mm,z_mm\n".to_string())
-        .chain(profile.y.iter().zip(&profile.z).map(|(y, z)| format!("{},{}\n", y * 1e3, z * 1e3)))
+        .chain(
+            profile
+                .y
+                .iter()
+                .zip(&profile.z)
+                .map(|(y, z)| format!("{},{}\n", y * 1e3, z * 1e3)),
+        )
         .collect();
     std::fs::write(&wheel, text).unwrap();
     let file = ensemble(
@@ -180,7 +186,13 @@ fn choices_profiles_and_smoothing_are_inputs() {
         "method = \"grid\"\nseed = 1",
         QUICK_SEARCH,
     );
-    ok(&["sensitivity", "--ensemble", &file, "-o", dir.path().to_str().unwrap()]);
+    ok(&[
+        "sensitivity",
+        "--ensemble",
+        &file,
+        "-o",
+        dir.path().to_str().unwrap(),
+    ]);
     let samples = rows(&dir.path().join("samples.csv"));
     assert_eq!(samples.len(), 8);
     assert!(samples.iter().all(|s| s["ok"] == "true"), "{samples:?}");
@@ -194,11 +206,17 @@ fn choices_profiles_and_smoothing_are_inputs() {
     // The contact model does not change the (rigid, EN 15302) conicity; smoothing does; the
     // built-in profile and its points read from a file give the same.
     assert_eq!(v_c("elastic", "0", "s1002"), v_c("rigid", "0", "s1002"));
-    assert_ne!(v_c("elastic", "0", "s1002"), v_c("elastic", "0.002", "s1002"));
+    assert_ne!(
+        v_c("elastic", "0", "s1002"),
+        v_c("elastic", "0.002", "s1002")
+    );
     let path = wheel.display().to_string();
     let from_file = v_c("elastic", "0", &path).parse::<f64>().unwrap();
     let built_in = v_c("elastic", "0", "s1002").parse::<f64>().unwrap();
-    assert!((from_file - built_in).abs() < 1e-3, "{from_file} {built_in}");
+    assert!(
+        (from_file - built_in).abs() < 1e-3,
+        "{from_file} {built_in}"
+    );
 }
 
 #[test]
