@@ -209,8 +209,15 @@ impl Vehicle {
 
     /// Reads and validates a vehicle file.
     pub fn from_file(path: &Path) -> Result<Vehicle, InputError> {
-        let (text, name) = Vehicle::source(path.to_str().unwrap_or_default())?;
+        let (text, name) = Vehicle::read_file(path)?;
         Vehicle::from_toml_str(&text, &name)
+    }
+
+    /// The text of the vehicle file `path` and the name messages give it.
+    fn read_file(path: &Path) -> Result<(String, String), InputError> {
+        let bytes = std::fs::read(path).map_err(|err| InputError::io(path, err))?;
+        let name = path.display().to_string();
+        Ok((crate::profile::decode_utf8(&name, bytes)?, name))
     }
 
     /// The TOML text of a built-in vehicle or a vehicle file, and the name messages give it.
@@ -221,10 +228,7 @@ impl Vehicle {
                 format!("profiles/vehicles/{name}.toml (built in)"),
             ));
         }
-        let path = Path::new(name_or_path);
-        let bytes = std::fs::read(path).map_err(|err| InputError::io(path, err))?;
-        let name = path.display().to_string();
-        Ok((crate::profile::decode_utf8(&name, bytes)?, name))
+        Vehicle::read_file(Path::new(name_or_path))
     }
 
     /// Vehicle TOML `text` with the values `overrides` set (see [`overrides`]), parsed and
@@ -241,7 +245,7 @@ impl Vehicle {
             toml::from_str(text).map_err(|err| locate::toml_error(text, file_name, &err))?;
         for (path, value) in overrides {
             overrides::apply(&mut document, path, value)
-                .map_err(|why| InputError::parameter(path.to_string(), value, why))?;
+                .map_err(|why| InputError::file(file_name, why))?;
         }
         let vehicle = Vehicle::deserialize(document).map_err(|err| {
             let set: Vec<String> = overrides

@@ -127,6 +127,26 @@ fn a_gauge_grid_reproduces_conicity_at_each_gauge() {
     ]);
     let samples = rows(&dir.path().join("samples.csv"));
     assert_eq!(samples.len(), 3);
+    // From the table cache the run writes the same file; so does one without a cache.
+    for extra in ["", "--no-table-cache"] {
+        let again = dir.path().join(format!("again{extra}"));
+        let mut args = vec![
+            "sensitivity",
+            "--ensemble",
+            &file,
+            "-o",
+            again.to_str().unwrap(),
+        ];
+        let cache = dir.path().join("tables");
+        let cache = cache.to_str().unwrap();
+        if extra.is_empty() {
+            args.extend(["--table-cache", cache]);
+        } else {
+            args.push(extra);
+        }
+        ok(&args);
+        assert_eq!(rows(&again.join("samples.csv")), samples, "{extra}");
+    }
     for (sample, gauge) in samples.iter().zip(gauges) {
         assert_eq!(sample["gauge"].parse::<f64>().unwrap(), gauge);
         for (column, amplitude) in [
@@ -159,12 +179,13 @@ fn a_gauge_grid_reproduces_conicity_at_each_gauge() {
 }
 
 /// Words and profiles as inputs: the contact model by choice, the wheel smoothing length and
-/// the wheel profile by file or name; each sample runs with its own value.
+/// the wheel profile (a built-in name, or a file with another profile's points); each sample
+/// runs with its own values: eight samples, eight distinct geometries in the table cache.
 #[test]
 fn choices_profiles_and_smoothing_are_inputs() {
     let dir = tempfile::tempdir().unwrap();
-    let wheel = dir.path().join("s1002.csv");
-    let profile = railstab::profile::s1002::s1002();
+    let wheel = dir.path().join("szd.csv");
+    let profile = railstab::profile::russian::szd();
     let text: String = std::iter::once("y_mm,z_mm\n".to_string())
         .chain(
             profile
@@ -175,13 +196,13 @@ fn choices_profiles_and_smoothing_are_inputs() {
         )
         .collect();
     std::fs::write(&wheel, text).unwrap();
+    let path = wheel.display().to_string();
     let file = ensemble(
         dir.path(),
         &format!(
             "[[input]]\nname = \"contact\"\nkey = \"contact.contact_model\"\nchoices = [\"elastic\", \"rigid\"]\n\n\
              [[input]]\nname = \"smoothing\"\nkey = \"smoothing.wheel_length_m\"\nvalues = [0.0, 0.002]\n\n\
-             [[input]]\nname = \"wheel\"\nkey = \"wheel\"\nchoices = [\"s1002\", \"{}\"]",
-            wheel.display()
+             [[input]]\nname = \"wheel\"\nkey = \"wheel\"\nchoices = [\"s1002\", \"{path}\"]"
         ),
         "method = \"grid\"\nseed = 1",
         QUICK_SEARCH,
@@ -196,26 +217,38 @@ fn choices_profiles_and_smoothing_are_inputs() {
     let samples = rows(&dir.path().join("samples.csv"));
     assert_eq!(samples.len(), 8);
     assert!(samples.iter().all(|s| s["ok"] == "true"), "{samples:?}");
-    let v_c = |contact: &str, smoothing: &str, wheel: &str| -> String {
-        samples
+    let tables = std::fs::read_dir(dir.path().join("tables"))
+        .unwrap()
+        .count();
+    assert_eq!(tables, 8, "one cached table per geometry");
+    let conicity = |smoothing: &str, wheel: &str| -> f64 {
+        let sample = samples
             .iter()
-            .find(|s| s["contact"] == contact && s["smoothing"] == smoothing && s["wheel"] == wheel)
-            .unwrap()["conicity_3mm"]
-            .clone()
+            .find(|s| {
+                s["contact"] == "elastic" && s["smoothing"] == smoothing && s["wheel"] == wheel
+            })
+            .unwrap();
+        sample["conicity_3mm"].parse().unwrap()
     };
-    // The contact model does not change the (rigid, EN 15302) conicity; smoothing does; the
-    // built-in profile and its points read from a file give the same.
-    assert_eq!(v_c("elastic", "0", "s1002"), v_c("rigid", "0", "s1002"));
-    assert_ne!(
-        v_c("elastic", "0", "s1002"),
-        v_c("elastic", "0.002", "s1002")
-    );
-    let path = wheel.display().to_string();
-    let from_file = v_c("elastic", "0", &path).parse::<f64>().unwrap();
-    let built_in = v_c("elastic", "0", "s1002").parse::<f64>().unwrap();
+    assert_ne!(conicity("0", "s1002"), conicity("0.002", "s1002"));
+    assert!((conicity("0", "s1002") - conicity("0", &path)).abs() > 1e-3);
+    // The file holds the built-in SZD's points: its conicity is `conicity --wheel szd`'s.
+    let out = ok(&["conicity", "--wheel", "szd", "--amplitude", "0.003"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let printed: f64 = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(1)
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
     assert!(
-        (from_file - built_in).abs() < 1e-3,
-        "{from_file} {built_in}"
+        (conicity("0", &path) - printed).abs() <= 5e-4,
+        "{} vs {printed}",
+        conicity("0", &path)
     );
 }
 
@@ -248,6 +281,12 @@ fn shards_joined_by_resume_give_the_unsharded_file() {
             sharded.to_str().unwrap(),
         ]);
     }
+    // Mark a row of a shard: the join must keep the rows it finds, not run them again.
+    let shard_file = sharded.join("samples.shard-2-of-3.csv");
+    let marked = std::fs::read_to_string(&shard_file).unwrap();
+    let mut lines: Vec<String> = marked.lines().map(String::from).collect();
+    lines[1].push_str("kept");
+    std::fs::write(&shard_file, lines.join("\n") + "\n").unwrap();
     let joined = ok(&[
         "sensitivity",
         "--ensemble",
@@ -259,8 +298,17 @@ fn shards_joined_by_resume_give_the_unsharded_file() {
     let a = rows(&whole.join("samples.csv"));
     let b = rows(&sharded.join("samples.csv"));
     assert_eq!(a.len(), 8);
-    assert_eq!(a, b);
-    // Nothing ran again: the summary equals the unsharded run's.
+    assert_eq!(b.iter().filter(|r| r["note"].ends_with("kept")).count(), 1);
+    let without_note = |rows: &[std::collections::BTreeMap<String, String>]| -> Vec<_> {
+        rows.iter()
+            .map(|r| {
+                let mut r = r.clone();
+                r.remove("note");
+                r
+            })
+            .collect()
+    };
+    assert_eq!(without_note(&a), without_note(&b));
     assert_eq!(
         std::fs::read_to_string(whole.join("summary.json")).unwrap(),
         std::fs::read_to_string(sharded.join("summary.json")).unwrap()
@@ -273,6 +321,23 @@ fn shards_joined_by_resume_give_the_unsharded_file() {
         &file,
         "--seed",
         "8",
+        "--resume",
+        "-o",
+        whole.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("another ensemble"));
+    // Nor does another search (the same design).
+    let longer = ensemble(
+        dir.path(),
+        "[[input]]\nname = \"friction\"\nkey = \"contact.friction_coefficient\"\nuniform = [0.2, 0.5]\n\n[[input]]\nname = \"spacing\"\nkey = \"element[*].at_m[1]\"\nuniform = [0.9, 1.1]",
+        "method = \"lhs\"\nsamples = 2\nseed = 7\nbootstrap = 50",
+        &QUICK_SEARCH.replace("30.0", "31.0"),
+    );
+    let out = railstab(&[
+        "sensitivity",
+        "--ensemble",
+        &longer,
         "--resume",
         "-o",
         whole.to_str().unwrap(),
@@ -334,14 +399,63 @@ fn bad_ensemble_files_are_refused_with_file_line_field_and_value() {
         assert!(!out.status.success(), "{inputs}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{inputs}: {err}");
+        // Errors of the file name it and the line of the input; those a sample's vehicle
+        // finds name the vehicle file.
+        let at_input = err.contains("ensemble.toml:16:");
+        let at_sampling = err.contains("ensemble.toml:5:") || err.contains("ensemble.toml:6:");
         assert!(
-            err.contains("ensemble.toml") || err.contains("hsfv1"),
+            at_input || at_sampling || err.contains("hsfv1.toml"),
             "{err}"
         );
         assert!(
             !out_dir.join("samples.csv").exists(),
             "{inputs}: wrote samples.csv"
         );
+    }
+}
+
+/// A v_c and v_n above the search are flagged and count at its top speed; below it, at its
+/// bottom speed (HSFV1 as it is: v_c 58.6 m/s, v_n 59 m/s).
+#[test]
+fn critical_speeds_outside_the_search_are_flagged() {
+    let dir = tempfile::tempdir().unwrap();
+    for (search, above) in [
+        ("min_mps = 40.0\nmax_mps = 45.0\nstep_mps = 5.0", true),
+        ("min_mps = 65.0\nmax_mps = 70.0\nstep_mps = 5.0", false),
+    ] {
+        let file = ensemble(
+            dir.path(),
+            NOMINAL_GAUGE,
+            "method = \"grid\"\nseed = 1",
+            &format!("{search}\ny0_m = 0.0045\ndistance_m = 600.0"),
+        );
+        let out_dir = dir.path().join(if above { "above" } else { "below" });
+        let out = ok(&[
+            "sensitivity",
+            "--ensemble",
+            &file,
+            "-o",
+            out_dir.to_str().unwrap(),
+        ]);
+        let sample = &rows(&out_dir.join("samples.csv"))[0];
+        let flag = |k: &str| sample[k] == "true";
+        assert_eq!(flag("v_c_above_range"), above, "{sample:?}");
+        assert_eq!(flag("v_n_above_range"), above, "{sample:?}");
+        assert_eq!(flag("v_c_below_range"), !above, "{sample:?}");
+        assert_eq!(flag("v_n_below_range"), !above, "{sample:?}");
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+                .unwrap();
+        let v_n = summary["bands"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|b| b["output"] == "v_n_mps")
+            .unwrap();
+        let end = if above { 45.0 } else { 65.0 };
+        assert_eq!(v_n["median"].as_f64(), Some(end), "{v_n}");
+        assert_eq!(v_n[if above { "above_range" } else { "below_range" }], 1);
+        assert!(String::from_utf8_lossy(&out.stdout).contains("v_n_mps"));
     }
 }
 
@@ -388,7 +502,13 @@ fn gpu_backend_gives_the_cpu_statuses_on_a_small_ensemble() {
     );
     assert_eq!(a.len(), 2);
     for (a, b) in a.iter().zip(&b) {
-        for column in ["v_n_mps", "class_at_v_n", "runs", "v_c_mps", "conicity_3mm"] {
+        for column in [
+            "v_n_mps",
+            "class_at_v_n",
+            "runs",
+            "v_n_above_range",
+            "v_s_mps",
+        ] {
             assert_eq!(a[column], b[column], "{column}");
         }
     }

@@ -37,7 +37,8 @@ pub struct SensitivityArgs {
     /// Sampling method; default: the ensemble's.
     #[arg(long, value_enum)]
     pub method: Option<Method>,
-    /// Who runs each sample's simulations: cpu, or gpu (one batch per sample).
+    /// Who runs each sample's simulations: cpu (one sample per thread), or gpu (one sample
+    /// at a time, each run of its v_n search a batch of one case).
     #[arg(long, value_enum, default_value_t = BackendChoice::Cpu)]
     pub backend: BackendChoice,
     /// CPU worker threads, one sample each (0 = one per core).
@@ -79,8 +80,12 @@ pub fn ensemble_of(args: &SensitivityArgs) -> Result<Ensemble, InputError> {
         e.vehicle = Some(v.clone());
     }
     if let Some(n) = args.samples {
-        if n < 2 {
-            return Err(InputError::parameter("--samples", n, "must be at least 2"));
+        if !(2..=1 << 20).contains(&n) {
+            return Err(InputError::parameter(
+                "--samples",
+                n,
+                "must be in 2..=1048576",
+            ));
         }
         e.sampling.samples = n;
     }
@@ -122,6 +127,14 @@ pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
         )),
     );
     let choice = args.backend;
+    if choice == BackendChoice::Auto {
+        return Err(InputError::parameter(
+            "--backend",
+            "auto",
+            "sensitivity runs on `cpu` or `gpu`",
+        )
+        .into());
+    }
     let factory = move |sim: Simulation| -> anyhow::Result<Box<dyn Backend>> {
         Ok(match choice {
             BackendChoice::Gpu => Box::new(GpuBackend::new(sim, GpuOptions::default())?),
@@ -129,7 +142,12 @@ pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
         })
     };
     let options = RunOptions {
-        threads: args.threads,
+        // One device, one sample at a time.
+        threads: if choice == BackendChoice::Gpu {
+            1
+        } else {
+            args.threads
+        },
         resume: args.resume,
         shard,
         output: args.output.clone(),
@@ -176,10 +194,17 @@ fn plots(
         against(|o| o.v_c_mps),
         Style::Symbols(crate::report::Symbol::Diamond),
     ));
-    let cdf = |read: fn(&crate::sensitivity::evaluate::SampleOutputs) -> Option<f64>| {
-        let mut x: Vec<f64> = outputs.values().filter_map(read).collect();
+    // Over every sample: those above the search never reach the line's end (the curve stops
+    // short of 1 by their share), those without the output are left out of the count.
+    let cdf = |read: fn(&crate::sensitivity::evaluate::SampleOutputs) -> Option<f64>,
+               above: fn(&crate::sensitivity::evaluate::SampleOutputs) -> bool| {
+        let mut x: Vec<f64> = outputs
+            .values()
+            .filter(|o| !above(o))
+            .filter_map(read)
+            .collect();
         x.sort_by(f64::total_cmp);
-        let n = x.len() as f64;
+        let n = (x.len() + outputs.values().filter(|o| above(o)).count()) as f64;
         let mut points = Vec::new();
         for (i, v) in x.iter().enumerate() {
             points.push((*v, i as f64 / n));
@@ -190,10 +215,18 @@ fn plots(
     let distribution = Panel::new(
         "Distribution of the critical speeds over the ensemble",
         "speed [m/s]",
-        "fraction of samples below",
+        "fraction of samples below (those above the search: the gap to 1)",
     )
-    .with(Series::new("v_n", cdf(|o| o.v_n_mps), Style::Line))
-    .with(Series::new("v_c", cdf(|o| o.v_c_mps), Style::Dashed));
+    .with(Series::new(
+        "v_n",
+        cdf(|o| o.v_n_mps, |o| o.v_n_above_range),
+        Style::Line,
+    ))
+    .with(Series::new(
+        "v_c",
+        cdf(|o| o.v_c_mps, |o| o.v_c_above_range),
+        Style::Dashed,
+    ));
     let mut plots = vec![
         ("sensitivity_conicity.svg", vec![conicity], 1),
         ("sensitivity_cdf.svg", vec![distribution], 1),

@@ -52,9 +52,22 @@ pub fn smooth(profile: &Profile, length: f64) -> Result<Spline, InputError> {
 /// smoothing length `length`: its values at `x` and its second derivatives there (zero at
 /// both ends, the natural spline's).
 fn smoothing_values(x: &[f64], v: &[f64], length: f64) -> (Vec<f64>, Vec<f64>) {
+    smoothing_values_weighted(x, v, length, 1.0)
+}
+
+/// [`smoothing_values`] with the two end points' weights multiplied by `end_weight` (a large
+/// factor pins the curve to the end points).
+fn smoothing_values_weighted(
+    x: &[f64],
+    v: &[f64],
+    length: f64,
+    end_weight: f64,
+) -> (Vec<f64>, Vec<f64>) {
     let n = x.len();
     let h: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();
-    let w = interval_weights(&h);
+    let mut w = interval_weights(&h);
+    w[0] *= end_weight;
+    w[n - 1] *= end_weight;
     let alpha = length.powi(4);
     let gamma = solve_second_derivatives(&h, &w, v, alpha);
     let g: Vec<f64> = (0..n)
@@ -65,13 +78,17 @@ fn smoothing_values(x: &[f64], v: &[f64], length: f64) -> (Vec<f64>, Vec<f64>) {
     (g, m)
 }
 
+/// Weight factor that pins the end points of an arc-length smoothing.
+const END_WEIGHT: f64 = 1e8;
+
 /// The profile smoothed along its **arc length**: with `s` the chord length along the points,
 /// `y(s)` and `z(s)` are each smoothed with length `length` (the same penalised form, now
 /// with weights and penalty in `s`), so the penalty is the curvature `∫ |r''(s)|² ds` of the
 /// curve itself and every part of the profile is treated alike whatever its slope. Smoothing
 /// `z(y)` instead penalises `z''(y)`, which is huge on a steep flange: there the spline
 /// trades a small vertical error for a large lateral one and moves the flange (the S1002
-/// flange back moves by about 3 mm at L = 1 mm). `length = 0` returns the profile as it is.
+/// flange tip moves by 0.13 mm at L = 1 mm, against 0.012 mm here). Both end points are kept
+/// (pinned by large weights). `length = 0` returns the profile as it is.
 /// An error when the smoothed points no longer have strictly increasing `y` (the length
 /// folds the curve; a smaller one will do).
 pub fn smooth_along_arc(profile: &Profile, length: f64) -> Result<Profile, InputError> {
@@ -97,8 +114,11 @@ pub fn smooth_along_arc(profile: &Profile, length: f64) -> Result<Profile, Input
     for i in 1..y.len() {
         s[i] = s[i - 1] + (y[i] - y[i - 1]).hypot(z[i] - z[i - 1]);
     }
-    let (ys, _) = smoothing_values(&s, y, length);
-    let (zs, _) = smoothing_values(&s, z, length);
+    // The end points stay where they are: the wheel is placed by its first point (the
+    // flange back) and the rail's ends carry no contact; a free end would let the natural
+    // spline pull them in (by 0.05 mm at L = 1 mm on S1002, 1.2 mm at 5 mm).
+    let (ys, _) = smoothing_values_weighted(&s, y, length, END_WEIGHT);
+    let (zs, _) = smoothing_values_weighted(&s, z, length, END_WEIGHT);
     if let Some(i) = (1..ys.len()).find(|&i| ys[i] <= ys[i - 1]) {
         return Err(InputError::parameter(
             "smoothing length",
@@ -416,6 +436,17 @@ mod tests {
         );
         let tread = |p: &Profile| p.spline().eval(0.0).z;
         assert!((tread(&by_arc) - tread(&wheel)).abs() < 1e-5);
+        // The end points, which place the wheel, stay where they are, even at L = 5 mm.
+        let wide = smooth_along_arc(&wheel, 5e-3).unwrap();
+        for (i, j) in [(0, 0), (wheel.y.len() - 1, wide.y.len() - 1)] {
+            assert!(
+                (wide.y[j] - wheel.y[i]).abs() < 1e-7,
+                "{} vs {}",
+                wide.y[j],
+                wheel.y[i]
+            );
+            assert!((wide.z[j] - wheel.z[i]).abs() < 1e-7);
+        }
     }
 
     #[test]

@@ -51,6 +51,11 @@ pub struct SampleOutputs {
     pub v_c_above_range: bool,
     /// The run at the top of the search settles: v_n lies above it.
     pub v_n_above_range: bool,
+    /// The stationary solution is unstable already at the bottom of the search: v_c is
+    /// counted there.
+    pub v_c_below_range: bool,
+    /// The run at the bottom of the search does not settle: v_n is counted there.
+    pub v_n_below_range: bool,
     /// The class of the run at v_n (`periodic`, `unbounded`, ...).
     pub class_at_v_n: Option<String>,
     /// tan γe at [`CONICITY_AMPLITUDES_M`].
@@ -106,26 +111,64 @@ fn setup(ensemble: &Ensemble, base: &BaseVehicle, values: &[Value]) -> Result<Sa
     })
 }
 
-/// Checks that the inputs of `ensemble` name values `base` has (or may have) and take the
-/// kind of value there: the sample at the middle of every range must give a valid vehicle.
+/// Checks, before any sample runs, that the inputs of `ensemble` name values `base` has (or
+/// may have) and take the kind of value there: the sample at the middle of every range, and
+/// the middle sample with each choice of each input in turn, must give a valid vehicle, a
+/// valid track and profiles that exist.
 pub fn check(ensemble: &Ensemble, base: &BaseVehicle) -> Result<(), crate::error::InputError> {
     let middle: Vec<Value> = ensemble.inputs.iter().map(|i| i.value_at(0.5)).collect();
-    setup(ensemble, base, &middle).map(|_| ()).map_err(|why| {
-        crate::error::InputError::file(
-            base.file.clone(),
-            format!(
-                "the ensemble's inputs at the middle of their ranges give no valid vehicle: {why}"
-            ),
-        )
-    })
+    let mut trials = vec![("the middle of every range".to_string(), middle.clone())];
+    for (k, input) in ensemble.inputs.iter().enumerate() {
+        if let super::spec::Values::Choices(choices) = &input.values {
+            for c in choices {
+                let mut values = middle.clone();
+                values[k] = Value::Choice(c.clone());
+                trials.push((format!("input {} = {c}", input.name), values));
+            }
+        }
+    }
+    for (what, values) in trials {
+        let checked = setup(ensemble, base, &values).and_then(|s| {
+            use crate::profile::{resolve, ProfileKind};
+            resolve(&s.wheel, ProfileKind::Wheel).map_err(|e| format!("wheel: {e}"))?;
+            resolve(&s.rail, ProfileKind::Rail).map_err(|e| format!("rail: {e}"))?;
+            track_of(&s).map(|_| ())
+        });
+        checked.map_err(|why| {
+            crate::error::InputError::file(
+                base.file.clone(),
+                format!("the ensemble's sample at {what} cannot run: {why}"),
+            )
+        })?;
+    }
+    Ok(())
 }
 
-/// True for a run that does not settle on the stationary solution (see the module doc).
-pub fn is_unstable(summary: &Summary) -> bool {
+/// The sample's track: straight (no cant) or its curve.
+fn track_of(s: &SampleSetup) -> Result<Track, String> {
+    if s.radius_m.is_infinite() {
+        return match s.cant {
+            CantRule::Given { cant_m } if cant_m != 0.0 => {
+                Err(format!("straight track has no cant (cant_m = {cant_m})"))
+            }
+            _ => Ok(Track::straight()),
+        };
+    }
+    Track::new(s.radius_m, Turn::Right, s.cant).map_err(|e| format!("track: {e}"))
+}
+
+/// Whether a run does not settle on the stationary solution (see the module doc); an error
+/// for a run that failed or could not be classified, which says nothing either way.
+pub fn is_unstable(summary: &Summary) -> Result<bool, String> {
     match summary.class() {
-        Some(RunClass::Periodic) => is_hunting(summary.class(), summary.ptp_m),
-        Some(RunClass::Irregular | RunClass::Growing | RunClass::Unbounded) => true,
-        _ => false,
+        Some(RunClass::Periodic) => Ok(is_hunting(summary.class(), summary.ptp_m)),
+        Some(RunClass::Irregular | RunClass::Growing | RunClass::Unbounded) => Ok(true),
+        Some(RunClass::Stationary | RunClass::Decaying) => Ok(false),
+        Some(RunClass::Undetermined) => Err("the run could not be classified".into()),
+        None => Err(summary
+            .failure
+            .clone()
+            .unwrap_or_else(|| "the run failed".into())),
     }
 }
 
@@ -162,16 +205,11 @@ pub fn evaluate(
     if let Some(n) = &sim.table_note {
         notes.push(n.clone());
     }
-    let track = if s.radius_m.is_infinite() {
-        Ok(Track::straight())
-    } else {
-        Track::new(s.radius_m, Turn::Right, s.cant)
-    };
-    let track = match track {
+    let track = match track_of(&s) {
         Ok(t) => t,
         Err(e) => {
             out.ok = false;
-            out.note = Some(format!("track: {e}"));
+            out.note = Some(e);
             return out;
         }
     };
@@ -188,21 +226,29 @@ pub fn evaluate(
             out.f_c_hz = Some(c.mode.frequency_hz);
         }
         Ok(None) => {
-            let top = stability_scan(
-                |v| stationary_jacobian(&sim, &track, v),
-                &[q.max_mps],
-                &CriticalSpeedOptions::default(),
-            );
-            out.v_c_above_range =
-                matches!(top.as_deref(), Ok([p]) if p.growth_rate.is_some_and(|g| g < 0.0));
-            notes.push(if out.v_c_above_range {
-                format!("v_c above {} m/s", q.max_mps)
-            } else {
-                format!(
-                    "no v_c in {}..{} m/s (unstable at {} m/s)",
-                    q.min_mps, q.max_mps, q.max_mps
+            // No crossing from stable to unstable: stable over the whole search (v_c above
+            // it) or unstable from its bottom (v_c below it). A speed without oscillatory
+            // modes counts as stable, as in the search itself.
+            let growth = |v: f64| {
+                stability_scan(
+                    |v| stationary_jacobian(&sim, &track, v),
+                    &[v],
+                    &CriticalSpeedOptions::default(),
                 )
-            });
+                .ok()
+                .and_then(|p| p.first().map(|p| p.growth_rate.unwrap_or(-1.0)))
+            };
+            match (growth(q.min_mps), growth(q.max_mps)) {
+                (Some(lo), _) if lo >= 0.0 => {
+                    out.v_c_below_range = true;
+                    notes.push(format!("v_c below {} m/s (unstable there)", q.min_mps));
+                }
+                (Some(_), Some(hi)) if hi < 0.0 => {
+                    out.v_c_above_range = true;
+                    notes.push(format!("v_c above {} m/s", q.max_mps));
+                }
+                _ => notes.push(format!("no v_c found in {}..{} m/s", q.min_mps, q.max_mps)),
+            }
         }
         Err(e) => notes.push(format!("v_c: {e}")),
     }
@@ -213,6 +259,7 @@ pub fn evaluate(
             out.v_s_mps = found.v_s_mps;
             out.class_at_v_n = found.class_at_v_n;
             out.v_n_above_range = found.v_n_mps.is_none();
+            out.v_n_below_range = found.below_range;
             if let Some(n) = found.note {
                 notes.push(n);
             }
@@ -237,6 +284,8 @@ fn conicities(s: &SampleSetup) -> Result<[Option<f64>; 3], String> {
 /// What the v_n search found.
 struct Found {
     v_n_mps: Option<f64>,
+    /// The bottom speed's run did not settle.
+    below_range: bool,
     v_s_mps: Option<f64>,
     class_at_v_n: Option<String>,
     runs: usize,
@@ -274,7 +323,8 @@ fn search_v_n(
             },
         )?;
         let summary = got.ok_or_else(|| anyhow::anyhow!("the backend returned no summary"))?;
-        let unstable = is_unstable(&summary);
+        let unstable = is_unstable(&summary)
+            .map_err(|why| anyhow::anyhow!("the run at {} m/s: {why}", cases[k].v_mps))?;
         runs.push((k, summary));
         Ok(unstable)
     };
@@ -302,6 +352,7 @@ fn search_v_n(
     };
     let mut found = Found {
         v_n_mps: boundary.map(|k| speeds[k]),
+        below_range: boundary == Some(0),
         v_s_mps: None,
         class_at_v_n: None,
         runs: runs.len(),

@@ -49,12 +49,19 @@ pub fn samples(ensemble: &Ensemble) -> Result<(Vec<Sample>, Option<SaltelliShape
             .iter()
             .map(|i| i.grid_levels(s.levels))
             .collect();
-        let total: usize = levels.iter().product();
+        let total = super::sampling::grid_size(&levels).unwrap_or(usize::MAX);
         if total > 1 << 20 {
             return Err(InputError::parameter(
                 "sampling.levels",
                 s.levels,
-                format!("the grid would hold {total} samples (at most 1048576)"),
+                format!(
+                    "the grid would hold {} samples (at most 1048576)",
+                    if total == usize::MAX {
+                        "too many".to_string()
+                    } else {
+                        total.to_string()
+                    }
+                ),
             ));
         }
         let points = full_grid(&levels);
@@ -108,13 +115,15 @@ pub struct RunOptions {
 }
 
 /// The output columns after the inputs.
-const OUTPUT_COLUMNS: [&str; 13] = [
+pub const OUTPUT_COLUMNS: [&str; 15] = [
     "v_c_mps",
     "f_c_hz",
     "v_n_mps",
     "v_s_mps",
     "v_c_above_range",
     "v_n_above_range",
+    "v_c_below_range",
+    "v_n_below_range",
     "class_at_v_n",
     "conicity_1mm",
     "conicity_2mm",
@@ -147,6 +156,8 @@ pub fn row(sample: &Sample, out: &SampleOutputs) -> Vec<String> {
         cell(out.v_s_mps),
         out.v_c_above_range.to_string(),
         out.v_n_above_range.to_string(),
+        out.v_c_below_range.to_string(),
+        out.v_n_below_range.to_string(),
         out.class_at_v_n.clone().unwrap_or_default(),
         cell(out.conicity[0]),
         cell(out.conicity[1]),
@@ -202,11 +213,13 @@ fn parse_row(
         v_s_mps: num(3)?,
         v_c_above_range: at(4) == "true",
         v_n_above_range: at(5) == "true",
-        class_at_v_n: text(6),
-        conicity: [num(7)?, num(8)?, num(9)?],
-        runs: at(10).parse().unwrap_or(0),
-        ok: at(11) == "true",
-        note: text(12),
+        v_c_below_range: at(6) == "true",
+        v_n_below_range: at(7) == "true",
+        class_at_v_n: text(8),
+        conicity: [num(9)?, num(10)?, num(11)?],
+        runs: at(12).parse().unwrap_or(0),
+        ok: at(13) == "true",
+        note: text(14),
     })
 }
 
@@ -215,9 +228,20 @@ fn read_done(
     files: &[PathBuf],
     header: &[String],
     samples: &[Sample],
+    fingerprint: &str,
 ) -> Result<BTreeMap<usize, SampleOutputs>, InputError> {
     let mut done = BTreeMap::new();
     for file in files.iter().filter(|f| f.exists()) {
+        let stamp = fingerprint_file(file);
+        if std::fs::read_to_string(&stamp).ok().as_deref() != Some(fingerprint) {
+            return Err(InputError::file(
+                file.display().to_string(),
+                format!(
+                    "was written for another ensemble (inputs, design, search, vehicle, profiles or version differ, or {} is missing): run without --resume, or in another folder",
+                    stamp.display()
+                ),
+            ));
+        }
         let mut reader = csv::ReaderBuilder::new()
             .flexible(true)
             .from_path(file)
@@ -238,13 +262,13 @@ fn read_done(
                 ),
             ));
         }
-        for (i, record) in reader.records().enumerate() {
-            let line = i + 2;
+        for record in reader.records() {
             // An interrupted write leaves a short last row: it is run again.
             let Ok(record) = record else { continue };
             if record.len() != header.len() {
                 continue;
             }
+            let line = record.position().map_or(0, |p| p.line() as usize);
             let index: usize = record[0].parse().map_err(|_| {
                 InputError::field(
                     file.display().to_string(),
@@ -267,6 +291,29 @@ fn read_done(
         }
     }
     Ok(done)
+}
+
+/// What a results file was written for: the ensemble as run (inputs, design, search,
+/// profiles, radius) and the base vehicle's text, with the crate's version, hashed; kept in
+/// `<file>.ensemble` beside each results file and compared on resume.
+pub fn fingerprint(ensemble: &Ensemble, base: &BaseVehicle) -> String {
+    let text = format!(
+        "{}\n{:?}\n{}",
+        env!("CARGO_PKG_VERSION"),
+        ensemble,
+        base.text
+    );
+    let h = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    format!("railstab {} ensemble {h:016x}\n", env!("CARGO_PKG_VERSION"))
+}
+
+/// The fingerprint file of the results file `file`.
+fn fingerprint_file(file: &Path) -> PathBuf {
+    let mut name = file.as_os_str().to_owned();
+    name.push(".ensemble");
+    PathBuf::from(name)
 }
 
 /// The shard files `samples.shard-K-of-N.csv` in `dir`.
@@ -300,6 +347,7 @@ pub fn run(
     std::fs::create_dir_all(&options.output).map_err(|e| InputError::io(&options.output, e))?;
     let path = options.output.join(options.shard.file_name("samples.csv"));
     let header = header(ensemble);
+    let stamp = fingerprint(ensemble, base);
     let owned: Vec<&Sample> = samples
         .iter()
         .filter(|s| options.shard.contains(s.index))
@@ -309,7 +357,7 @@ pub fn run(
         if options.shard == Shard::all() {
             files.extend(shard_files(&options.output));
         }
-        read_done(&files, &header, samples)?
+        read_done(&files, &header, samples, &stamp)?
     } else {
         BTreeMap::new()
     };
@@ -319,8 +367,8 @@ pub fn run(
         .copied()
         .filter(|s| !done.contains_key(&s.index))
         .collect();
-    // The file is rewritten from the rows kept, then each finished sample is appended.
-    let mut file = std::fs::File::create(&path).map_err(|e| InputError::io(&path, e))?;
+    // The file is rewritten from the rows kept (into a temporary file renamed over it, so an
+    // interruption never loses them), then each finished sample is appended.
     let mut text = String::new();
     let line = |fields: &[String]| {
         let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
@@ -331,7 +379,14 @@ pub fn run(
     for (i, out) in &done {
         text.push_str(&line(&row(&samples[*i], out)));
     }
-    file.write_all(text.as_bytes())
+    let tmp = path.with_extension("csv.tmp");
+    std::fs::write(&tmp, &text).map_err(|e| InputError::io(&tmp, e))?;
+    std::fs::rename(&tmp, &path).map_err(|e| InputError::io(&path, e))?;
+    let stamp_file = fingerprint_file(&path);
+    std::fs::write(&stamp_file, &stamp).map_err(|e| InputError::io(&stamp_file, e))?;
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&path)
         .map_err(|e| InputError::io(&path, e))?;
     let progress = Progress::new("sensitivity", owned.len(), done.len(), options.progress);
     let writer = Mutex::new((file, Vec::<(usize, SampleOutputs)>::new()));

@@ -259,33 +259,39 @@ impl Ensemble {
         }
         let q = &raw.search;
         let search_line = line_of("[search]");
+        let (lo, hi) = crate::simulate::SPEED_RANGE_MPS;
+        let steps = (q.max_mps - q.min_mps) / q.step_mps;
         let speeds_ok = q.min_mps.is_finite()
-            && q.min_mps > 0.0
+            && q.min_mps >= lo
             && q.max_mps.is_finite()
+            && q.max_mps <= hi
             && q.max_mps > q.min_mps
             && q.step_mps > 0.0
-            && q.step_mps <= q.max_mps - q.min_mps;
+            && (1.0..=10_000.0).contains(&steps)
+            && (steps - steps.round()).abs() < 1e-9 * steps.max(1.0);
         if !speeds_ok {
             return Err(at(
                 "search",
                 format!("min {} max {} step {}", q.min_mps, q.max_mps, q.step_mps),
-                "needs 0 < min_mps < max_mps and 0 < step_mps <= max_mps - min_mps [m/s]",
+                &format!(
+                    "needs {lo} <= min_mps < max_mps <= {hi} m/s and a step_mps that divides max_mps - min_mps into 1 to 10000 steps"
+                ),
                 search_line,
             ));
         }
-        if !(q.y0_m.is_finite() && q.y0_m.abs() <= 0.02) {
+        if !(q.y0_m.is_finite() && q.y0_m.abs() <= 0.012) {
             return Err(at(
                 "search.y0_m",
                 q.y0_m.to_string(),
-                "must lie in [-0.02, 0.02] m",
+                "must lie in [-0.012, 0.012] m",
                 search_line,
             ));
         }
-        if !(q.distance_m.is_finite() && q.distance_m > 0.0 && q.distance_m <= 1e6) {
+        if !(q.distance_m.is_finite() && q.distance_m >= 1.0 && q.distance_m <= 1e6) {
             return Err(at(
                 "search.distance_m",
                 q.distance_m.to_string(),
-                "must lie in (0, 1e6] m",
+                "must lie in [1, 1e6] m",
                 search_line,
             ));
         }
@@ -303,18 +309,23 @@ impl Ensemble {
         let input_lines: Vec<usize> = text
             .lines()
             .enumerate()
-            .filter(|(_, l)| l.trim() == "[[input]]")
+            .filter(|(_, l)| {
+                let t = l.split('#').next().unwrap_or("").trim();
+                t.starts_with("[[") && t.trim_matches(|c| c == '[' || c == ']').trim() == "input"
+            })
             .map(|(i, _)| i + 1)
             .collect();
         let mut inputs: Vec<Input> = Vec::new();
         for (k, i) in raw.input.iter().enumerate() {
             let line = input_lines.get(k).copied().unwrap_or(0);
             let field = |f: &str| format!("input[{}].{f}", i.name);
-            if inputs.iter().any(|o| o.name == i.name) || i.name.trim().is_empty() {
+            let reserved = ["sample", "block"].contains(&i.name.as_str())
+                || super::run::OUTPUT_COLUMNS.contains(&i.name.as_str());
+            if inputs.iter().any(|o| o.name == i.name) || i.name.trim().is_empty() || reserved {
                 return Err(at(
                     &field("name"),
                     i.name.clone(),
-                    "must be a unique, non-empty name",
+                    "must be a unique, non-empty name that is not a column of samples.csv",
                     line,
                 ));
             }
@@ -381,11 +392,31 @@ impl Ensemble {
                 };
                 return Err(at(&field("key"), i.key.clone(), why, line));
             }
+            if raw.input[..k].iter().any(|o| o.key == i.key) {
+                return Err(at(
+                    &field("key"),
+                    i.key.clone(),
+                    "another input sets the same key",
+                    line,
+                ));
+            }
             inputs.push(Input {
                 name: i.name.clone(),
                 target,
                 values,
             });
+        }
+        let has = |t: fn(&Target) -> bool| inputs.iter().any(|i| t(&i.target));
+        if raw.radius_m.is_infinite()
+            && has(|t| matches!(t, Target::Cant))
+            && !has(|t| matches!(t, Target::Radius))
+        {
+            return Err(at(
+                "input.key",
+                "cant_m".into(),
+                "straight track (radius_m = inf) has no cant: give a radius_m or a radius input",
+                line_of("radius_m"),
+            ));
         }
         Ok(Ensemble {
             name: raw.name,

@@ -12,18 +12,29 @@ use std::collections::BTreeMap;
 /// Reads one output of a sample.
 pub type ReadOutput = fn(&SampleOutputs) -> Option<f64>;
 
-/// True where a sample's output lies above the searched speeds.
-pub type AboveRange = fn(&SampleOutputs) -> bool;
+/// True where a sample's output lies outside the searched speeds.
+pub type OutOfRange = fn(&SampleOutputs) -> bool;
 
 /// The outputs a summary covers: name, how to read it from a sample, and whether it lies
-/// above the search (v_c, v_n: those samples count at the top speed, see [`summarise`]).
-pub const OUTPUTS: [(&str, ReadOutput, AboveRange); 6] = [
-    ("v_c_mps", |o| o.v_c_mps, |o| o.v_c_above_range),
-    ("v_n_mps", |o| o.v_n_mps, |o| o.v_n_above_range),
-    ("v_s_mps", |o| o.v_s_mps, |_| false),
-    ("conicity_1mm", |o| o.conicity[0], |_| false),
-    ("conicity_2mm", |o| o.conicity[1], |_| false),
-    ("conicity_3mm", |o| o.conicity[2], |_| false),
+/// above or below the search (v_c, v_n: those samples count at the top or bottom speed, see
+/// [`summarise`]).
+pub const OUTPUTS: [(&str, ReadOutput, OutOfRange, OutOfRange); 6] = [
+    (
+        "v_c_mps",
+        |o| o.v_c_mps,
+        |o| o.v_c_above_range,
+        |o| o.v_c_below_range,
+    ),
+    (
+        "v_n_mps",
+        |o| o.v_n_mps,
+        |o| o.v_n_above_range,
+        |o| o.v_n_below_range,
+    ),
+    ("v_s_mps", |o| o.v_s_mps, |_| false, |_| false),
+    ("conicity_1mm", |o| o.conicity[0], |_| false, |_| false),
+    ("conicity_2mm", |o| o.conicity[1], |_| false, |_| false),
+    ("conicity_3mm", |o| o.conicity[2], |_| false, |_| false),
 ];
 
 /// Outputs with Sobol indices (v_s is too often missing: a bisection rarely runs into it).
@@ -43,6 +54,8 @@ pub struct Band {
     pub count: usize,
     /// Samples whose value lies above the searched speeds, counted at the top speed.
     pub above_range: usize,
+    /// Samples whose value lies below (or at) the bottom speed, counted there.
+    pub below_range: usize,
     /// Samples without it (failed, or none in the searched range).
     pub missing: usize,
     pub min: Option<f64>,
@@ -63,8 +76,9 @@ pub fn quantile(sorted: &[f64], p: f64) -> Option<f64> {
     Some(sorted[i] + f * (next - sorted[i]))
 }
 
-/// The band of values `values` (None: missing), `above_range` of them at the top speed.
-pub fn band(output: &str, values: &[Option<f64>], above_range: usize) -> Band {
+/// The band of values `values` (None: missing), `above_range` of them at the top speed and
+/// `below_range` at the bottom one.
+pub fn band(output: &str, values: &[Option<f64>], above_range: usize, below_range: usize) -> Band {
     let mut x: Vec<f64> = values
         .iter()
         .flatten()
@@ -76,6 +90,7 @@ pub fn band(output: &str, values: &[Option<f64>], above_range: usize) -> Band {
         output: output.to_string(),
         count: x.len(),
         above_range,
+        below_range,
         missing: values.len() - x.len(),
         min: x.first().copied(),
         p05: quantile(&x, 0.05),
@@ -128,30 +143,40 @@ pub fn summarise(
     total_samples: usize,
     saltelli: Option<(usize, usize)>,
 ) -> Summary {
-    let top = ensemble.search.max_mps;
-    // A v_c or v_n above the search counts as the top speed: dropping those samples would
-    // drop exactly the most stable vehicles and bias the band and the indices.
-    let column = |read: ReadOutput, above: AboveRange| -> Vec<Option<f64>> {
+    let (bottom, top) = (ensemble.search.min_mps, ensemble.search.max_mps);
+    // A v_c or v_n outside the search counts at its end: dropping those samples would drop
+    // exactly the most (or least) stable vehicles and bias the band and the indices.
+    let column = |read: ReadOutput, above: OutOfRange, below: OutOfRange| -> Vec<Option<f64>> {
         (0..total_samples)
             .map(|i| {
                 let o = outputs.get(&i)?;
-                read(o).or(above(o).then_some(top))
+                read(o)
+                    .or(above(o).then_some(top))
+                    .or(below(o).then_some(bottom))
             })
             .collect()
     };
     let bands = OUTPUTS
         .iter()
-        .map(|(name, read, above)| {
-            let censored = outputs.values().filter(|o| above(o)).count();
-            band(name, &column(*read, *above), censored)
+        .map(|(name, read, above, below)| {
+            let count = |f: &OutOfRange| outputs.values().filter(|o| f(o)).count();
+            band(
+                name,
+                &column(*read, *above, *below),
+                count(above),
+                count(below),
+            )
         })
         .collect();
     let mut indices = BTreeMap::new();
     let mut index_notes = BTreeMap::new();
     if let Some((n, d)) = saltelli {
-        for (name, read, above) in OUTPUTS.iter().filter(|(name, _, _)| INDEXED.contains(name)) {
+        for (name, read, above, below) in OUTPUTS
+            .iter()
+            .filter(|(name, _, _, _)| INDEXED.contains(name))
+        {
             let s = &ensemble.sampling;
-            let result = sobol_indices(&column(*read, *above), n, d).and_then(|r| {
+            let result = sobol_indices(&column(*read, *above, *below), n, d).and_then(|r| {
                 if s.bootstrap == 0 {
                     Ok(r)
                 } else {
@@ -210,7 +235,7 @@ fn num(x: Option<f64>, digits: usize) -> String {
 /// The band table and, per indexed output, the inputs ranked by total index.
 pub fn table(summary: &Summary) -> String {
     let mut t = String::from(
-        "output          samples  above  missing      min       5%   median      95%      max\n",
+        "output          samples  above  below  missing      min       5%   median      95%      max\n",
     );
     for b in &summary.bands {
         let digits = if b.output.starts_with("conicity") {
@@ -219,10 +244,11 @@ pub fn table(summary: &Summary) -> String {
             2
         };
         t.push_str(&format!(
-            "{:<15} {:>7} {:>6} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}\n",
+            "{:<15} {:>7} {:>6} {:>6} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}\n",
             b.output,
             b.count,
             b.above_range,
+            b.below_range,
             b.missing,
             num(b.min, digits),
             num(b.p05, digits),

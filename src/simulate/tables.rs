@@ -3,12 +3,13 @@
 //! model's table, and optionally kept in a cache folder under a hash of everything they
 //! depend on, so that runs with the same geometry build them once.
 //!
-//! **The cache.** A table's key is the text of its inputs: the placed, sampled pair (both
+//! **The cache.** A table's key is the text of its inputs — the placed, sampled pair (both
 //! profiles' points, the track layout), the normal-contact model, region rule and creep
-//! patch, the material, the static wheel load, the grid, and [`CACHE_VERSION`] with the
-//! crate's version. The file `table-<FNV-1a 64 of the key>.bin` holds the key itself, so a
-//! hash collision or a file of another version is never taken for the table (it is rebuilt
-//! and the file replaced). Written to a temporary name and renamed, so a reader never sees a
+//! patch, the material, the static wheel load, the grid — hashed to 128 bits as it is
+//! formatted, with [`CACHE_VERSION`] and the crate's version. The file
+//! `table-<64-bit digest>.bin` holds the whole key, so a file of another version or other
+//! inputs is never taken for the table (it is rebuilt and the file replaced). A cache that
+//! cannot be written is a warning. Written to a temporary name and renamed, so a reader never sees a
 //! half-written file. A cache made by another build of the same version with changed table
 //! code is not detected: delete the folder after changing the code.
 
@@ -17,6 +18,7 @@ use crate::error::InputError;
 use crate::geometry::{ContactPair, ContactTables, ElasticSettings, GeometryError, TableGrid};
 use crate::model::{Layout, ModelTable};
 use crate::vehicle::Vehicle;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Lateral step of the contact tables [m].
@@ -52,16 +54,33 @@ pub fn model_table(
         region: c.patch_region,
         ..ElasticSettings::new(material, wheel_load)
     };
-    let key = format!(
-        "railstab {} table cache {CACHE_VERSION}\n{model:?}\n{:?}\n{:?}\n{:?} {:?} {:?}\n{pair:?}",
-        env!("CARGO_PKG_VERSION"),
-        settings,
+    // The key: a readable head and a 128-bit hash of the full text of the inputs (the pair's
+    // sampled curves make that text megabytes long, so it is hashed as it is formatted).
+    let mut hash = KeyHash::new();
+    write!(
+        hash,
+        "{model:?}\n{settings:?}\n{:?}\n{:?}\n{:?} {:?}\n{pair:?}",
         c.creep_patch,
         TableGrid::standard(),
         c.shear_modulus_pa,
         c.poisson_ratio,
+    )
+    .expect("hashing never fails");
+    let key = format!(
+        "railstab {} table cache {CACHE_VERSION}: {} on {}, {model:?}, wheel load {} N, inputs {:016x}{:016x}",
+        env!("CARGO_PKG_VERSION"),
+        pair.wheel_name,
+        pair.rail_name,
+        wheel_load,
+        hash.0,
+        hash.1
     );
-    let file = cache.map(|dir| dir.join(format!("table-{:016x}.bin", fnv1a(key.as_bytes()))));
+    let file = cache.map(|dir| {
+        dir.join(format!(
+            "table-{:016x}.bin",
+            hash.0 ^ hash.1.rotate_left(32)
+        ))
+    });
     if let Some(hit) = file.as_deref().and_then(|f| read(f, &key)) {
         return Ok(hit);
     }
@@ -99,16 +118,34 @@ pub fn model_table(
         c.creep_patch,
     )?;
     if let Some(file) = &file {
-        write(file, &key, &table, note.as_deref())?;
+        // A cache that cannot be written costs only the next run's time.
+        if let Err(e) = write(file, &key, &table, note.as_deref()) {
+            eprintln!("warning: contact-table cache not written: {e}");
+        }
     }
     Ok((table, note))
 }
 
-/// FNV-1a, 64 bits.
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
-    })
+/// Two 64-bit hashes of the text written into it: FNV-1a, and a multiply-rotate hash with
+/// the golden-ratio constant.
+struct KeyHash(u64, u64);
+
+impl KeyHash {
+    fn new() -> KeyHash {
+        KeyHash(0xcbf2_9ce4_8422_2325, 0x243f_6a88_85a3_08d3)
+    }
+}
+
+impl std::fmt::Write for KeyHash {
+    fn write_str(&mut self, text: &str) -> std::fmt::Result {
+        for &b in text.as_bytes() {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+            self.1 = (self.1 ^ b as u64)
+                .wrapping_mul(0x9e37_79b9_7f4a_7c15)
+                .rotate_left(27);
+        }
+        Ok(())
+    }
 }
 
 /// Appends a length-prefixed byte string.
@@ -137,11 +174,16 @@ fn write(
     for x in &table.data {
         out.extend(x.to_le_bytes());
     }
-    // A unique temporary name per writer: parallel samples may write the same table.
+    // A unique temporary name per writer: parallel samples, or shards on other hosts
+    // sharing the folder, may write the same table.
+    static WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
     let tmp: PathBuf = file.with_extension(format!(
-        "tmp{}-{:?}",
+        "tmp-{}-{nanos}-{}",
         std::process::id(),
-        std::thread::current().id()
+        WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     ));
     std::fs::write(&tmp, &out).map_err(|e| InputError::io(&tmp, e))?;
     std::fs::rename(&tmp, file).map_err(|e| InputError::io(file, e))
