@@ -99,12 +99,7 @@ fn series_case_beyond_the_grid_is_an_error_naming_it() {
 /// CPU run over 20 m.
 #[test]
 fn gpu_map_writes_the_same_sample_distances_as_the_cpu() {
-    if railstab::gpu::list_adapters().is_empty() {
-        assert!(
-            !railstab::gpu::gpu_required(),
-            "RAILSTAB_REQUIRE_GPU=1 but no GPU adapter"
-        );
-        eprintln!("skipping: no GPU adapter");
+    if common::no_gpu() {
         return;
     }
     let (cpu, gpu) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());

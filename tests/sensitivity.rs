@@ -22,20 +22,28 @@ fn ensemble(dir: &Path, inputs: &str, sampling: &str, search: &str) -> String {
     path.to_str().unwrap().to_string()
 }
 
-/// The rows of a CSV file as maps column -> text, sorted by their first column.
-fn rows(path: &Path) -> Vec<std::collections::BTreeMap<String, String>> {
+/// A CSV row: column -> text.
+type Row = std::collections::BTreeMap<String, String>;
+
+/// The rows of a CSV file as maps, in file order.
+fn rows_plain(path: &Path) -> Vec<Row> {
     let mut reader = csv::Reader::from_path(path).unwrap();
     let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
-    let mut rows: Vec<_> = reader
+    reader
         .records()
         .map(|r| {
             header
                 .iter()
                 .cloned()
                 .zip(r.unwrap().iter().map(String::from))
-                .collect::<std::collections::BTreeMap<_, _>>()
+                .collect()
         })
-        .collect();
+        .collect()
+}
+
+/// The rows of samples.csv as maps, sorted by sample.
+fn rows(path: &Path) -> Vec<Row> {
+    let mut rows = rows_plain(path);
     rows.sort_by_key(|r| r["sample"].parse::<usize>().unwrap());
     rows
 }
@@ -88,20 +96,16 @@ fn one_sample_equals_map_and_linear() {
     assert_eq!(sample["class_at_v_n"], "periodic");
 }
 
-/// Rows of a CSV as maps, in file order.
-fn rows_plain(path: &Path) -> Vec<std::collections::BTreeMap<String, String>> {
-    let mut reader = csv::Reader::from_path(path).unwrap();
-    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
-    reader
-        .records()
-        .map(|r| {
-            header
-                .iter()
-                .cloned()
-                .zip(r.unwrap().iter().map(String::from))
-                .collect()
-        })
-        .collect()
+/// Runs the ensemble `file` into `dir`; its samples.csv rows.
+fn run_into(file: &str, dir: &Path) -> Vec<Row> {
+    ok(&[
+        "sensitivity",
+        "--ensemble",
+        file,
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    rows(&dir.join("samples.csv"))
 }
 
 /// A short search that makes the runs cheap (the conicity is what is compared).
@@ -118,14 +122,7 @@ fn a_gauge_grid_reproduces_conicity_at_each_gauge() {
         "method = \"grid\"\nseed = 1",
         QUICK_SEARCH,
     );
-    ok(&[
-        "sensitivity",
-        "--ensemble",
-        &file,
-        "-o",
-        dir.path().to_str().unwrap(),
-    ]);
-    let samples = rows(&dir.path().join("samples.csv"));
+    let samples = run_into(&file, dir.path());
     assert_eq!(samples.len(), 3);
     // From the table cache the run writes the same file; so does one without a cache.
     for extra in ["", "--no-table-cache"] {
@@ -207,14 +204,7 @@ fn choices_profiles_and_smoothing_are_inputs() {
         "method = \"grid\"\nseed = 1",
         QUICK_SEARCH,
     );
-    ok(&[
-        "sensitivity",
-        "--ensemble",
-        &file,
-        "-o",
-        dir.path().to_str().unwrap(),
-    ]);
-    let samples = rows(&dir.path().join("samples.csv"));
+    let samples = run_into(&file, dir.path());
     assert_eq!(samples.len(), 8);
     assert!(samples.iter().all(|s| s["ok"] == "true"), "{samples:?}");
     let tables = std::fs::read_dir(dir.path().join("tables"))
@@ -299,7 +289,7 @@ fn shards_joined_by_resume_give_the_unsharded_file() {
     let b = rows(&sharded.join("samples.csv"));
     assert_eq!(a.len(), 8);
     assert_eq!(b.iter().filter(|r| r["note"].ends_with("kept")).count(), 1);
-    let without_note = |rows: &[std::collections::BTreeMap<String, String>]| -> Vec<_> {
+    let without_note = |rows: &[Row]| -> Vec<_> {
         rows.iter()
             .map(|r| {
                 let mut r = r.clone();
@@ -462,12 +452,7 @@ fn critical_speeds_outside_the_search_are_flagged() {
 /// The GPU backend's statuses equal the CPU's on a small ensemble (lavapipe in CI).
 #[test]
 fn gpu_backend_gives_the_cpu_statuses_on_a_small_ensemble() {
-    if railstab::gpu::list_adapters().is_empty() {
-        assert!(
-            !railstab::gpu::gpu_required(),
-            "RAILSTAB_REQUIRE_GPU=1 but no GPU adapter"
-        );
-        eprintln!("skipping: no GPU adapter");
+    if common::no_gpu() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();

@@ -10,8 +10,10 @@
 //! the range); then the bisection keeps its lower end stable and its upper end unstable and
 //! stops when they are neighbours on the grid, which gives v_n = the upper end in about
 //! log2(grid size) runs instead of the map's whole sweep. It equals the map's v_n when every
-//! speed above the map's v_n is unstable (true of a hunting branch that, once reached, stays;
-//! a window of hunting below a stable stretch would be missed). v_s is the lowest speed of
+//! speed above the map's v_n is unstable and the first unstable run hunts (a hunting branch
+//! that, once reached, stays; a window of hunting below a stable stretch would be missed, and
+//! a first unstable run that is irregular is counted, which the map's v_n is not). A run that
+//! fails or cannot be classified ends the search with a note. v_s is the lowest speed of
 //! those runs at or above v_n that was unbounded or irregular: an upper bound of the map's.
 
 use super::spec::{Ensemble, Target, Value};

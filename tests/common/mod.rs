@@ -27,6 +27,20 @@ pub fn ok(args: &[&str]) -> Output {
     out
 }
 
+/// True (with a skip message) when there is no GPU adapter; fails instead when
+/// `RAILSTAB_REQUIRE_GPU=1`.
+pub fn no_gpu() -> bool {
+    if !railstab::gpu::list_adapters().is_empty() {
+        return false;
+    }
+    assert!(
+        !railstab::gpu::gpu_required(),
+        "RAILSTAB_REQUIRE_GPU=1 but no GPU adapter"
+    );
+    eprintln!("skipping: no GPU adapter");
+    true
+}
+
 /// A flange-less cone of conicity `lambda` as a wheel profile (y from -70 mm, 0.5 mm steps).
 pub fn cone(lambda: f64) -> Profile {
     let y: Vec<f64> = (0..=260).map(|i| -0.070 + i as f64 * 5e-4).collect();
