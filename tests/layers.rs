@@ -27,6 +27,7 @@ const LAYERS: &[&[&str]] = &[
     &["simulate"],
     &["gpu"],
     &["analysis"],
+    &["sensitivity"],
     &["report"],
     &["cli"],
 ];

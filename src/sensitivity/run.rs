@@ -7,7 +7,7 @@
 use super::evaluate::{evaluate, BackendFactory, BaseVehicle, SampleOutputs};
 use super::indices::SaltelliDesign;
 use super::sampling::{full_grid, Sampler};
-use super::spec::{Ensemble, Method, Value};
+use super::spec::{Ensemble, Method, Value, SAMPLE_COLUMNS};
 use crate::ensemble::progress::Progress;
 use crate::ensemble::Shard;
 use crate::error::InputError;
@@ -115,27 +115,12 @@ pub struct RunOptions {
 }
 
 /// The output columns after the inputs.
-pub const OUTPUT_COLUMNS: [&str; 15] = [
-    "v_c_mps",
-    "f_c_hz",
-    "v_n_mps",
-    "v_s_mps",
-    "v_c_above_range",
-    "v_n_above_range",
-    "v_c_below_range",
-    "v_n_below_range",
-    "class_at_v_n",
-    "conicity_1mm",
-    "conicity_2mm",
-    "conicity_3mm",
-    "runs",
-    "ok",
-    "note",
-];
+pub const OUTPUT_COLUMNS: &[&str] = SAMPLE_COLUMNS.as_slice().split_at(2).1;
 
 /// The header of `samples.csv` for `ensemble`.
 pub fn header(ensemble: &Ensemble) -> Vec<String> {
-    let mut h = vec!["sample".to_string(), "block".to_string()];
+    let (before, _) = SAMPLE_COLUMNS.split_at(2);
+    let mut h: Vec<String> = before.iter().map(|c| c.to_string()).collect();
     h.extend(ensemble.inputs.iter().map(|i| i.name.clone()));
     h.extend(OUTPUT_COLUMNS.iter().map(|c| c.to_string()));
     h

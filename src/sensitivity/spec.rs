@@ -20,6 +20,28 @@ pub const DEFAULT_ENSEMBLE_TOML: &str =
 /// Name the built-in ensemble is reported under.
 pub const DEFAULT_ENSEMBLE_NAME: &str = "profiles/ensembles/hsfv1-straight.toml (built in)";
 
+/// The fixed columns of `samples.csv`: `sample` and `block` before the inputs, the outputs
+/// after them. No input may be named like one.
+pub const SAMPLE_COLUMNS: [&str; 17] = [
+    "sample",
+    "block",
+    "v_c_mps",
+    "f_c_hz",
+    "v_n_mps",
+    "v_s_mps",
+    "v_c_above_range",
+    "v_n_above_range",
+    "v_c_below_range",
+    "v_n_below_range",
+    "class_at_v_n",
+    "conicity_1mm",
+    "conicity_2mm",
+    "conicity_3mm",
+    "runs",
+    "ok",
+    "note",
+];
+
 /// Inputs that are parameters of the case or of the pair, not keys of the vehicle file.
 pub const CASE_KEYS: [&str; 4] = ["radius_m", "cant_m", "wheel", "rail"];
 
@@ -319,8 +341,7 @@ impl Ensemble {
         for (k, i) in raw.input.iter().enumerate() {
             let line = input_lines.get(k).copied().unwrap_or(0);
             let field = |f: &str| format!("input[{}].{f}", i.name);
-            let reserved = ["sample", "block"].contains(&i.name.as_str())
-                || super::run::OUTPUT_COLUMNS.contains(&i.name.as_str());
+            let reserved = SAMPLE_COLUMNS.contains(&i.name.as_str());
             if inputs.iter().any(|o| o.name == i.name) || i.name.trim().is_empty() || reserved {
                 return Err(at(
                     &field("name"),
