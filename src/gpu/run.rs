@@ -110,32 +110,18 @@ pub struct RunPipeline {
 
 /// Compiles `entry` of a WGSL module (layout derived from the shader).
 ///
-/// One compilation of each module at a time in a process: a driver that compiles on the CPU
-/// (llvmpipe takes minutes for the batch module) and keeps a disk cache of compiled shaders
-/// (Mesa's) then compiles each module once, and every later backend of the process, on any
-/// device, finds it in the cache instead of compiling it again side by side (the test suite
-/// opens a device per test). Different modules compile side by side, one per core.
+/// One compilation at a time in a process: a driver that compiles on the CPU (llvmpipe takes
+/// minutes for the batch module) and keeps a disk cache of compiled shaders (Mesa's) then
+/// compiles each module once, and every later backend of the process, on any device, finds
+/// it in the cache instead of compiling it again side by side (the test suite opens a device
+/// per test).
 pub fn compute_pipeline(
     ctx: &GpuContext,
     source: &str,
     entry: &str,
 ) -> Result<wgpu::ComputePipeline, GpuError> {
-    use std::hash::{Hash, Hasher};
-    use std::sync::{Arc, Mutex};
-    /// A lock per module (by the hash of its text and entry point).
-    type Turns = std::collections::HashMap<u64, Arc<Mutex<()>>>;
-    static TURNS: Mutex<Option<Turns>> = Mutex::new(None);
-    let mut hasher = std::collections::hash_map::DefaultHasher::new();
-    (source, entry).hash(&mut hasher);
-    let turn = {
-        let mut turns = TURNS.lock().unwrap_or_else(|e| e.into_inner());
-        turns
-            .get_or_insert_with(Turns::new)
-            .entry(hasher.finish())
-            .or_default()
-            .clone()
-    };
-    let _turn = turn.lock().unwrap_or_else(|e| e.into_inner());
+    static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     ctx.capture(&format!("compiling `{entry}`"), || {
         let module = ctx
             .device
