@@ -7,6 +7,7 @@ pub mod analysis;
 pub mod classify;
 pub mod cli;
 pub mod contact;
+pub mod digest;
 pub mod ensemble;
 pub mod error;
 pub mod geometry;

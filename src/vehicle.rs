@@ -194,9 +194,19 @@ impl Vehicle {
 
     /// The built-in vehicle `name` (see [`PRESETS`]), if there is one.
     pub fn preset(name: &str) -> Option<Vehicle> {
+        let (text, file) = Vehicle::preset_source(name)?;
+        Some(
+            Vehicle::from_toml_str(&text, &file).expect("the built-in vehicles are valid (tested)"),
+        )
+    }
+
+    /// The text of the built-in vehicle `name` and the name messages give it.
+    fn preset_source(name: &str) -> Option<(String, String)> {
         let (name, text) = PRESETS.iter().find(|(n, _)| *n == name)?;
-        let file = format!("profiles/vehicles/{name}.toml (built in)");
-        Some(Vehicle::from_toml_str(text, &file).expect("the built-in vehicles are valid (tested)"))
+        Some((
+            text.to_string(),
+            format!("profiles/vehicles/{name}.toml (built in)"),
+        ))
     }
 
     /// A built-in vehicle by name, or else a vehicle file.
@@ -222,13 +232,10 @@ impl Vehicle {
 
     /// The TOML text of a built-in vehicle or a vehicle file, and the name messages give it.
     pub fn source(name_or_path: &str) -> Result<(String, String), InputError> {
-        if let Some((name, text)) = PRESETS.iter().find(|(n, _)| *n == name_or_path) {
-            return Ok((
-                text.to_string(),
-                format!("profiles/vehicles/{name}.toml (built in)"),
-            ));
+        match Vehicle::preset_source(name_or_path) {
+            Some(source) => Ok(source),
+            None => Vehicle::read_file(Path::new(name_or_path)),
         }
-        Vehicle::read_file(Path::new(name_or_path))
     }
 
     /// Vehicle TOML `text` with the values `overrides` set (see [`overrides`]), parsed and

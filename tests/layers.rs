@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 /// The layers, lowest first. A module may use modules of lower layers only.
 const LAYERS: &[&[&str]] = &[
-    &["real", "error", "wgsl"],
+    &["real", "error", "wgsl", "digest"],
     &["profile", "integrate"],
     &["contact"],
     &["geometry"],

@@ -5,7 +5,7 @@ use crate::contact::Material;
 use crate::error::InputError;
 use crate::geometry::ElasticSettings;
 use crate::geometry::{ContactPair, RollModel, TrackLayout};
-use crate::profile::{resolve, smooth_along_arc, ProfileKind};
+use crate::profile::{resolve_smoothed, ProfileKind};
 use crate::simulate::static_wheel_load;
 use crate::vehicle::Vehicle;
 use clap::Args;
@@ -97,11 +97,8 @@ impl PairArgs {
 
     /// Reads both profiles and places them.
     pub fn pair(&self, roll: RollModel) -> Result<ContactPair, InputError> {
-        let wheel = smooth_along_arc(
-            &resolve(&self.wheel, ProfileKind::Wheel)?,
-            self.smooth_wheel,
-        )?;
-        let rail = smooth_along_arc(&resolve(&self.rail, ProfileKind::Rail)?, self.smooth_rail)?;
+        let wheel = resolve_smoothed(&self.wheel, ProfileKind::Wheel, self.smooth_wheel)?;
+        let rail = resolve_smoothed(&self.rail, ProfileKind::Rail, self.smooth_rail)?;
         ContactPair::new(&wheel, &rail, self.layout(roll))
     }
 }

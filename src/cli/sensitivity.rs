@@ -10,10 +10,12 @@ use crate::error::InputError;
 use crate::gpu::{GpuBackend, GpuOptions};
 use crate::report::writer::{json_text, write_text};
 use crate::report::{svg, Panel, Series, Style};
-use crate::sensitivity::evaluate::BaseVehicle;
+use crate::sensitivity::evaluate::{BaseVehicle, SampleOutputs};
 use crate::sensitivity::run::{run, samples, RunOptions};
 use crate::sensitivity::spec::{Ensemble, Method};
-use crate::sensitivity::summary::{summarise, table, InputIndices, Summary};
+use crate::sensitivity::summary::{
+    summarise, table, InputIndices, OutOfRange, ReadOutput, Summary,
+};
 use crate::simulate::Simulation;
 use clap::Args;
 use std::path::PathBuf;
@@ -175,9 +177,9 @@ pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
 /// The SVGs: file name, panels, columns.
 fn plots(
     summary: &Summary,
-    outputs: &std::collections::BTreeMap<usize, crate::sensitivity::evaluate::SampleOutputs>,
+    outputs: &std::collections::BTreeMap<usize, SampleOutputs>,
 ) -> Vec<(&'static str, Vec<Panel>, usize)> {
-    let against = |read: fn(&crate::sensitivity::evaluate::SampleOutputs) -> Option<f64>| {
+    let against = |read: ReadOutput| {
         outputs
             .values()
             .filter_map(|o| Some((o.conicity[2]?, read(o)?)))
@@ -196,8 +198,7 @@ fn plots(
     ));
     // Over every sample: those above the search never reach the line's end (the curve stops
     // short of 1 by their share), those without the output are left out of the count.
-    let cdf = |read: fn(&crate::sensitivity::evaluate::SampleOutputs) -> Option<f64>,
-               above: fn(&crate::sensitivity::evaluate::SampleOutputs) -> bool| {
+    let cdf = |read: ReadOutput, above: OutOfRange| {
         let mut x: Vec<f64> = outputs
             .values()
             .filter(|o| !above(o))
@@ -266,8 +267,8 @@ fn plots(
                     Style::Bars,
                 ),
                 Series::new("S_T (total)", bars(0.17, |i| i.total), Style::Bars),
-                companion(0, whiskers(-0.17, |i| i.first_order_ci)),
-                companion(1, whiskers(0.17, |i| i.total_ci)),
+                Series::companion_in(0, Style::Line, whiskers(-0.17, |i| i.first_order_ci)),
+                Series::companion_in(1, Style::Line, whiskers(0.17, |i| i.total_ci)),
             ];
             let names: Vec<String> = per_input
                 .iter()
@@ -288,12 +289,4 @@ fn plots(
         plots.push(("sensitivity_indices.svg", index_panels, 1));
     }
     plots
-}
-
-/// A line drawn in the colour of series `of`, without a legend entry.
-fn companion(of: usize, points: Vec<(f64, f64)>) -> Series {
-    Series {
-        companion_of: Some(of),
-        ..Series::new(String::new(), points, Style::Line)
-    }
 }

@@ -27,7 +27,7 @@ pub use case::{Case, CaseKey, KEY_COLUMNS};
 pub use fallback::{DeviceBackend, DeviceFailure, Fallback};
 pub use grid::{shard, CaseGrid, Shard};
 pub use merge::{merge, MergeReport};
-pub use output::{finalize, ResultsFile, RowText, Tail, COLUMNS};
+pub use output::{csv_line, finalize, ResultsFile, RowText, Tail, COLUMNS};
 pub use range::parse_range;
 pub use run::{run_batch, run_in_memory, BatchResults, RunOptions};
 pub use series::{CaseSeries, SeriesPlan, SeriesRequest, SeriesSample, SeriesSpec};

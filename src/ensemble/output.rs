@@ -101,7 +101,7 @@ fn metric(x: f64) -> String {
 }
 
 /// Quotes fields as CSV needs and ends the line.
-fn csv_line(fields: Vec<String>) -> String {
+pub fn csv_line(fields: Vec<String>) -> String {
     let mut writer = csv::WriterBuilder::new()
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(Vec::new());

@@ -57,6 +57,12 @@ pub fn builtin(name: &str) -> Option<Profile> {
     Some(profile)
 }
 
+/// The profile `spec` ([`resolve`]) smoothed along its arc length with length `length` [m]
+/// ([`super::smooth_along_arc`]; 0: as read).
+pub fn resolve_smoothed(spec: &str, kind: ProfileKind, length: f64) -> Result<Profile, InputError> {
+    super::smooth_along_arc(&resolve(spec, kind)?, length)
+}
+
 /// A profile from `spec`: a built-in name (e.g. `s1002`, `uic60`) or a file path.
 pub fn resolve(spec: &str, kind: ProfileKind) -> Result<Profile, InputError> {
     if let Some(p) = builtin(spec) {

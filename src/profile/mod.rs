@@ -25,7 +25,7 @@ mod text;
 pub mod uic60;
 pub mod validate;
 
-pub use builtin::{builtin, builtin_names, resolve};
+pub use builtin::{builtin, builtin_names, resolve, resolve_smoothed};
 pub use raw::RawPoint;
 pub(crate) use read::decode_utf8;
 pub use read::{parse_str, read_file, Format};

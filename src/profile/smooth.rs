@@ -24,45 +24,47 @@ use crate::InputError;
 /// The smoothing spline of `profile` for the smoothing length `length` [m] (see the module
 /// doc); `length = 0` gives the interpolating spline.
 pub fn smooth(profile: &Profile, length: f64) -> Result<Spline, InputError> {
-    if !(length.is_finite() && length >= 0.0) {
-        return Err(InputError::parameter(
+    check_length(length)?;
+    check_points(profile)?;
+    let (g, m) = smoothing_values(&profile.y, &profile.z, length, 1.0);
+    Ok(Spline {
+        y: profile.y.clone(),
+        z: g,
+        m,
+    })
+}
+
+/// A smoothing length must be finite and >= 0.
+fn check_length(length: f64) -> Result<(), InputError> {
+    if length.is_finite() && length >= 0.0 {
+        Ok(())
+    } else {
+        Err(InputError::parameter(
             "smoothing length",
             length,
             "must be a finite length >= 0 [m]",
-        ));
+        ))
     }
+}
+
+/// A smoothed profile needs at least 3 points in strictly increasing y.
+fn check_points(profile: &Profile) -> Result<(), InputError> {
     let (y, z) = (&profile.y, &profile.z);
-    let n = y.len();
-    if n < 3 || y.len() != z.len() || !y.windows(2).all(|w| w[1] > w[0]) {
+    if y.len() < 3 || y.len() != z.len() || !y.windows(2).all(|w| w[1] > w[0]) {
         return Err(InputError::parameter(
             "profile",
             &profile.name,
             "smoothing needs at least 3 points in strictly increasing y",
         ));
     }
-    let (g, m) = smoothing_values(y, z, length);
-    Ok(Spline {
-        y: y.clone(),
-        z: g,
-        m,
-    })
+    Ok(())
 }
 
 /// The smoothing spline of the samples `v` at the strictly increasing abscissae `x`, with
-/// smoothing length `length`: its values at `x` and its second derivatives there (zero at
-/// both ends, the natural spline's).
-fn smoothing_values(x: &[f64], v: &[f64], length: f64) -> (Vec<f64>, Vec<f64>) {
-    smoothing_values_weighted(x, v, length, 1.0)
-}
-
-/// [`smoothing_values`] with the two end points' weights multiplied by `end_weight` (a large
-/// factor pins the curve to the end points).
-fn smoothing_values_weighted(
-    x: &[f64],
-    v: &[f64],
-    length: f64,
-    end_weight: f64,
-) -> (Vec<f64>, Vec<f64>) {
+/// smoothing length `length` and the two end points' weights multiplied by `end_weight` (1:
+/// the plain spline; a large factor pins the curve to the end points): its values at `x`
+/// and its second derivatives there (zero at both ends, the natural spline's).
+fn smoothing_values(x: &[f64], v: &[f64], length: f64, end_weight: f64) -> (Vec<f64>, Vec<f64>) {
     let n = x.len();
     let h: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();
     let mut w = interval_weights(&h);
@@ -92,24 +94,12 @@ const END_WEIGHT: f64 = 1e8;
 /// An error when the smoothed points no longer have strictly increasing `y` (the length
 /// folds the curve; a smaller one will do).
 pub fn smooth_along_arc(profile: &Profile, length: f64) -> Result<Profile, InputError> {
-    if !(length.is_finite() && length >= 0.0) {
-        return Err(InputError::parameter(
-            "smoothing length",
-            length,
-            "must be a finite length >= 0 [m]",
-        ));
-    }
+    check_length(length)?;
     if length == 0.0 {
         return Ok(profile.clone());
     }
+    check_points(profile)?;
     let (y, z) = (&profile.y, &profile.z);
-    if y.len() < 3 || y.len() != z.len() || !y.windows(2).all(|w| w[1] > w[0]) {
-        return Err(InputError::parameter(
-            "profile",
-            &profile.name,
-            "smoothing needs at least 3 points in strictly increasing y",
-        ));
-    }
     let mut s = vec![0.0; y.len()];
     for i in 1..y.len() {
         s[i] = s[i - 1] + (y[i] - y[i - 1]).hypot(z[i] - z[i - 1]);
@@ -117,8 +107,8 @@ pub fn smooth_along_arc(profile: &Profile, length: f64) -> Result<Profile, Input
     // The end points stay where they are: the wheel is placed by its first point (the
     // flange back) and the rail's ends carry no contact; a free end would let the natural
     // spline pull them in (by 0.05 mm at L = 1 mm on S1002, 1.2 mm at 5 mm).
-    let (ys, _) = smoothing_values_weighted(&s, y, length, END_WEIGHT);
-    let (zs, _) = smoothing_values_weighted(&s, z, length, END_WEIGHT);
+    let (ys, _) = smoothing_values(&s, y, length, END_WEIGHT);
+    let (zs, _) = smoothing_values(&s, z, length, END_WEIGHT);
     if let Some(i) = (1..ys.len()).find(|&i| ys[i] <= ys[i - 1]) {
         return Err(InputError::parameter(
             "smoothing length",

@@ -57,9 +57,15 @@ impl Series {
 
     /// Points of series `of` drawn as `symbol` in its colour, without a legend entry.
     pub fn companion(of: usize, symbol: Symbol, points: Vec<(f64, f64)>) -> Series {
+        Series::companion_in(of, Style::Symbols(symbol), points)
+    }
+
+    /// Points of series `of` drawn in `style` in its colour, without a legend entry (e.g.
+    /// whiskers on bars: a line broken by non-finite points).
+    pub fn companion_in(of: usize, style: Style, points: Vec<(f64, f64)>) -> Series {
         Series {
             companion_of: Some(of),
-            ..Series::new(String::new(), points, Style::Symbols(symbol))
+            ..Series::new(String::new(), points, style)
         }
     }
 }

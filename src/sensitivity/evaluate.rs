@@ -195,6 +195,13 @@ pub fn evaluate(
         Ok(c) => out.conicity = c,
         Err(why) => notes.push(format!("conicity: {why}")),
     }
+    let track = match track_of(&s) {
+        Ok(t) => t,
+        Err(e) => {
+            out.note = Some(e);
+            return out;
+        }
+    };
     let cache = base.table_cache.as_deref();
     let sim = match Simulation::from_profiles_cached(s.vehicle.clone(), &s.wheel, &s.rail, cache) {
         Ok(sim) => sim,
@@ -207,14 +214,6 @@ pub fn evaluate(
     if let Some(n) = &sim.table_note {
         notes.push(n.clone());
     }
-    let track = match track_of(&s) {
-        Ok(t) => t,
-        Err(e) => {
-            out.ok = false;
-            out.note = Some(e);
-            return out;
-        }
-    };
     let q = &ensemble.search;
     match critical_speed(
         |v| stationary_jacobian(&sim, &track, v),

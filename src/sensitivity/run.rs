@@ -9,10 +9,11 @@ use super::indices::SaltelliDesign;
 use super::sampling::{full_grid, Sampler};
 use super::spec::{Ensemble, Method, Value, SAMPLE_COLUMNS};
 use crate::ensemble::progress::Progress;
-use crate::ensemble::Shard;
+use crate::ensemble::{csv_line, Shard};
 use crate::error::InputError;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -49,19 +50,12 @@ pub fn samples(ensemble: &Ensemble) -> Result<(Vec<Sample>, Option<SaltelliShape
             .iter()
             .map(|i| i.grid_levels(s.levels))
             .collect();
-        let total = super::sampling::grid_size(&levels).unwrap_or(usize::MAX);
-        if total > 1 << 20 {
+        const MOST: usize = 1 << 20;
+        if super::sampling::grid_size(&levels).is_none_or(|total| total > MOST) {
             return Err(InputError::parameter(
                 "sampling.levels",
                 s.levels,
-                format!(
-                    "the grid would hold {} samples (at most 1048576)",
-                    if total == usize::MAX {
-                        "too many".to_string()
-                    } else {
-                        total.to_string()
-                    }
-                ),
+                format!("the grid of {levels:?} levels holds more than {MOST} samples"),
             ));
         }
         let points = full_grid(&levels);
@@ -282,16 +276,20 @@ fn read_done(
 /// profiles, radius) and the base vehicle's text, with the crate's version, hashed; kept in
 /// `<file>.ensemble` beside each results file and compared on resume.
 pub fn fingerprint(ensemble: &Ensemble, base: &BaseVehicle) -> String {
-    let text = format!(
+    let mut digest = crate::digest::TextDigest::new();
+    write!(
+        digest,
         "{}\n{:?}\n{}",
         env!("CARGO_PKG_VERSION"),
         ensemble,
         base.text
-    );
-    let h = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
-    });
-    format!("railstab {} ensemble {h:016x}\n", env!("CARGO_PKG_VERSION"))
+    )
+    .expect("a digest takes any text");
+    format!(
+        "railstab {} ensemble {}\n",
+        env!("CARGO_PKG_VERSION"),
+        digest.hex()
+    )
 }
 
 /// The fingerprint file of the results file `file`.
@@ -354,15 +352,9 @@ pub fn run(
         .collect();
     // The file is rewritten from the rows kept (into a temporary file renamed over it, so an
     // interruption never loses them), then each finished sample is appended.
-    let mut text = String::new();
-    let line = |fields: &[String]| {
-        let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
-        w.write_record(fields).expect("writes to memory");
-        String::from_utf8(w.into_inner().expect("in memory")).expect("utf-8")
-    };
-    text.push_str(&line(&header));
+    let mut text = csv_line(header.clone());
     for (i, out) in &done {
-        text.push_str(&line(&row(&samples[*i], out)));
+        text.push_str(&csv_line(row(&samples[*i], out)));
     }
     let tmp = path.with_extension("csv.tmp");
     std::fs::write(&tmp, &text).map_err(|e| InputError::io(&tmp, e))?;
@@ -381,7 +373,7 @@ pub fn run(
     let result: Result<(), InputError> = pool.install(|| {
         pending.par_iter().try_for_each(|sample| {
             let out = evaluate(ensemble, base, &sample.values, backend);
-            let text = line(&row(sample, &out));
+            let text = csv_line(row(sample, &out));
             let mut guard = writer.lock().expect("the writer is not poisoned");
             guard
                 .0

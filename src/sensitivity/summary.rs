@@ -141,7 +141,7 @@ pub fn summarise(
     vehicle: &str,
     outputs: &BTreeMap<usize, SampleOutputs>,
     total_samples: usize,
-    saltelli: Option<(usize, usize)>,
+    saltelli: Option<super::run::SaltelliShape>,
 ) -> Summary {
     let (bottom, top) = (ensemble.search.min_mps, ensemble.search.max_mps);
     // A v_c or v_n outside the search counts at its end: dropping those samples would drop
@@ -156,27 +156,28 @@ pub fn summarise(
             })
             .collect()
     };
+    let columns: Vec<Vec<Option<f64>>> = OUTPUTS
+        .iter()
+        .map(|(_, read, above, below)| column(*read, *above, *below))
+        .collect();
     let bands = OUTPUTS
         .iter()
-        .map(|(name, read, above, below)| {
+        .zip(&columns)
+        .map(|((name, _, above, below), values)| {
             let count = |f: &OutOfRange| outputs.values().filter(|o| f(o)).count();
-            band(
-                name,
-                &column(*read, *above, *below),
-                count(above),
-                count(below),
-            )
+            band(name, values, count(above), count(below))
         })
         .collect();
     let mut indices = BTreeMap::new();
     let mut index_notes = BTreeMap::new();
     if let Some((n, d)) = saltelli {
-        for (name, read, above, below) in OUTPUTS
+        let s = &ensemble.sampling;
+        for ((name, ..), values) in OUTPUTS
             .iter()
-            .filter(|(name, _, _, _)| INDEXED.contains(name))
+            .zip(&columns)
+            .filter(|((name, ..), _)| INDEXED.contains(name))
         {
-            let s = &ensemble.sampling;
-            let result = sobol_indices(&column(*read, *above, *below), n, d).and_then(|r| {
+            let result = sobol_indices(values, n, d).and_then(|r| {
                 if s.bootstrap == 0 {
                     Ok(r)
                 } else {

@@ -184,13 +184,10 @@ impl Simulation {
         roll: crate::geometry::RollModel,
     ) -> Result<ContactPair, InputError> {
         use crate::geometry::TrackLayout;
-        use crate::profile::{resolve, smooth_along_arc, ProfileKind};
+        use crate::profile::{resolve_smoothed, ProfileKind};
         let smoothing = vehicle.smoothing;
-        let wheel = smooth_along_arc(
-            &resolve(wheel, ProfileKind::Wheel)?,
-            smoothing.wheel_length_m,
-        )?;
-        let rail = smooth_along_arc(&resolve(rail, ProfileKind::Rail)?, smoothing.rail_length_m)?;
+        let wheel = resolve_smoothed(wheel, ProfileKind::Wheel, smoothing.wheel_length_m)?;
+        let rail = resolve_smoothed(rail, ProfileKind::Rail, smoothing.rail_length_m)?;
         let g = &vehicle.track_geometry;
         let layout = TrackLayout {
             gauge: g.gauge_m,

@@ -14,6 +14,7 @@
 //! code is not detected: delete the folder after changing the code.
 
 use crate::contact::{ContactLaw, ContactModel, Material};
+use crate::digest::TextDigest;
 use crate::error::InputError;
 use crate::geometry::{ContactPair, ContactTables, ElasticSettings, GeometryError, TableGrid};
 use crate::model::{Layout, ModelTable};
@@ -56,7 +57,7 @@ pub fn model_table(
     };
     // The key: a readable head and a 128-bit hash of the full text of the inputs (the pair's
     // sampled curves make that text megabytes long, so it is hashed as it is formatted).
-    let mut hash = KeyHash::new();
+    let mut hash = TextDigest::new();
     write!(
         hash,
         "{model:?}\n{settings:?}\n{:?}\n{:?}\n{:?} {:?}\n{pair:?}",
@@ -67,20 +68,14 @@ pub fn model_table(
     )
     .expect("hashing never fails");
     let key = format!(
-        "railstab {} table cache {CACHE_VERSION}: {} on {}, {model:?}, wheel load {} N, inputs {:016x}{:016x}",
+        "railstab {} table cache {CACHE_VERSION}: {} on {}, {model:?}, wheel load {} N, inputs {}",
         env!("CARGO_PKG_VERSION"),
         pair.wheel_name,
         pair.rail_name,
         wheel_load,
-        hash.0,
-        hash.1
+        hash.hex()
     );
-    let file = cache.map(|dir| {
-        dir.join(format!(
-            "table-{:016x}.bin",
-            hash.0 ^ hash.1.rotate_left(32)
-        ))
-    });
+    let file = cache.map(|dir| dir.join(format!("table-{:016x}.bin", hash.short())));
     if let Some(hit) = file.as_deref().and_then(|f| read(f, &key)) {
         return Ok(hit);
     }
@@ -124,28 +119,6 @@ pub fn model_table(
         }
     }
     Ok((table, note))
-}
-
-/// Two 64-bit hashes of the text written into it: FNV-1a, and a multiply-rotate hash with
-/// the golden-ratio constant.
-struct KeyHash(u64, u64);
-
-impl KeyHash {
-    fn new() -> KeyHash {
-        KeyHash(0xcbf2_9ce4_8422_2325, 0x243f_6a88_85a3_08d3)
-    }
-}
-
-impl std::fmt::Write for KeyHash {
-    fn write_str(&mut self, text: &str) -> std::fmt::Result {
-        for &b in text.as_bytes() {
-            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
-            self.1 = (self.1 ^ b as u64)
-                .wrapping_mul(0x9e37_79b9_7f4a_7c15)
-                .rotate_left(27);
-        }
-        Ok(())
-    }
 }
 
 /// Appends a length-prefixed byte string.
