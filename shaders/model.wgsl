@@ -1,22 +1,52 @@
 // model.wgsl: the right-hand side of the vehicle-track model in f32 over any vehicle
 // layout, the twin of `Model::rhs` (src/model/forces.rs) with the suspension of
 // src/model/suspension.rs: same state order (src/model/layout.rs), same operations in the
-// same order. One kernel for every layout: the layout is read from the storage buffers
-// below, bound once per batch. Uses table.wgsl, hertz.wgsl and fastsim.wgsl.
+// same order. One kernel for every layout: the layouts of a batch are read from the storage
+// buffers below, each layout's bodies, elements, points and wheelsets one run of each array
+// (its start in its `LayoutInfo`); an entry point sets `layout_info` (and the table's
+// `table_info`) to its case's with `use_case_model` before the model runs. Uses table.wgsl,
+// hertz.wgsl and fastsim.wgsl.
 // Host wrapper: src/gpu/model.rs. The structs and constants shared with the host
 // (`Params` = `model::Params<f32>`, `Body`, `Element`, `WheelsetSlot` of
 // src/model/layout.rs, `LayoutInfo` = `GpuLayoutInfo`, `FrameTurn` = `GpuTurn`, `State`,
 // `ABSENT`, `LAW_*`, `MAX_BODIES`) come from the generated prelude (src/gpu/prelude.rs).
 
-// The counts, the observed state index and the series indices.
-@group(0) @binding(10) var<storage, read> layout_info: LayoutInfo;
+// Each layout's counts, observed state index, series indices and starts in the arrays.
+@group(0) @binding(10) var<storage, read> layout_infos: array<LayoutInfo>;
 @group(0) @binding(11) var<storage, read> layout_bodies: array<Body>;
 @group(0) @binding(12) var<storage, read> layout_elements: array<Element>;
 // [deflection, force] of the piecewise elements' tables.
 @group(0) @binding(13) var<storage, read> layout_points: array<array<f32, 2>>;
 @group(0) @binding(14) var<storage, read> layout_wheelsets: array<WheelsetSlot>;
-// Each case's element frame turns: `layout_info.elements` per case, in case order.
+// The cases' element frame turns: each case's `layout_info.elements` from its `turn_base`.
 @group(0) @binding(15) var<storage, read> case_turns: array<FrameTurn>;
+
+// The layout of the invocation's case.
+var<private> layout_info: LayoutInfo;
+
+// The case's layout and table for the model below (`layout_index`, `table_index` of its
+// `CaseParams`).
+fn use_case_model(layout_index: u32, table_index: u32) {
+    layout_info = layout_infos[layout_index];
+    table_info = table_infos[table_index];
+}
+
+// Body, element, piecewise point and wheelset slot `k` of the case's layout.
+fn layout_body(k: u32) -> Body {
+    return layout_bodies[layout_info.body_base + k];
+}
+
+fn layout_element(k: u32) -> Element {
+    return layout_elements[layout_info.element_base + k];
+}
+
+fn layout_point(k: u32) -> array<f32, 2> {
+    return layout_points[layout_info.point_base + k];
+}
+
+fn layout_wheelset(k: u32) -> WheelsetSlot {
+    return layout_wheelsets[layout_info.wheelset_base + k];
+}
 
 // Force and moment on every body (6 per body: force x, y, z, moment x, y, z), in the
 // body's own frame.
@@ -89,11 +119,11 @@ fn point_motion(b: Body, p: vec3<f32>, curvature: f32, x: ptr<function, State>) 
 // continued with its end slopes.
 fn piecewise(first: u32, count: u32, u: f32) -> f32 {
     var k = 0u;
-    while (k + 2u < count && u > layout_points[first + k + 1u][0]) {
+    while (k + 2u < count && u > layout_point(first + k + 1u)[0]) {
         k++;
     }
-    let a = layout_points[first + k];
-    let b = layout_points[first + k + 1u];
+    let a = layout_point(first + k);
+    let b = layout_point(first + k + 1u);
     return a[1] + (b[1] - a[1]) * (u - a[0]) / (b[0] - a[0]);
 }
 
@@ -161,12 +191,12 @@ fn apply_force(w: ptr<function, Wrenches>, body: u32, p: vec3<f32>, f: vec3<f32>
 fn add_suspension(p: Params, turn_base: u32, x: ptr<function, State>,
                   w: ptr<function, Wrenches>, dx: ptr<function, State>) {
     for (var k = 0u; k < layout_info.elements; k++) {
-        let e = layout_elements[k];
+        let e = layout_element(k);
         let turn = case_turns[turn_base + k];
         let la = lever(e.lever_a);
         let lb = lever(e.lever_b);
-        let ma = point_motion(layout_bodies[e.body[0]], la, p.curvature, x);
-        let mb = point_motion(layout_bodies[e.body[1]], lb, p.curvature, x);
+        let ma = point_motion(layout_body(e.body[0]), la, p.curvature, x);
+        let mb = point_motion(layout_body(e.body[1]), lb, p.curvature, x);
         let u = vec3<f32>(ma.u.x - mb.u.x, ma.u.y - mb.u.y, ma.u.z - mb.u.z);
         let du = vec3<f32>(ma.du.x - mb.du.x, ma.du.y - mb.du.y, ma.du.z - mb.du.z);
         let r = element_force(e, u, du, x);
@@ -224,8 +254,8 @@ fn wheel_force(p: Params, e: WheelEntry, sample: TableSample, sigma: f32, rail_z
 // The contact forces of wheelset `i` (`contacts_of` for one wheelset: its wheels' creep
 // forces are bitwise those of the CPU's batched kernel call).
 fn wheelset_contact(p: Params, i: u32, x: ptr<function, State>) -> WheelsetContact {
-    let slot = layout_wheelsets[i];
-    let b = layout_bodies[slot.body];
+    let slot = layout_wheelset(i);
+    let b = layout_body(slot.body);
     let x_dot = state_rate(x, b.dof[0]);
     let y = state_at(x, b.dof[1]);
     let y_dot = state_rate(x, b.dof[1]);
@@ -300,8 +330,8 @@ fn conical_flange(law: ConicalLaw, y: f32) -> f32 {
 // wheels' creep forces, the flange force on the wheel whose flange touches.
 fn conical_contact(p: Params, i: u32, x: ptr<function, State>) -> WheelsetContact {
     let law = layout_info.conical;
-    let slot = layout_wheelsets[i];
-    let b = layout_bodies[slot.body];
+    let slot = layout_wheelset(i);
+    let b = layout_body(slot.body);
     let y_rel = state_at(x, b.dof[1]) - state_at(x, slot.track_lateral);
     let x_dot = state_rate(x, b.dof[0]);
     let y_rel_dot = state_rate(x, b.dof[1]) - state_rate(x, slot.track_lateral);
@@ -346,7 +376,7 @@ fn model_rhs(p: Params, turn_base: u32, x: ptr<function, State>, dx: ptr<functio
     add_suspension(p, turn_base, x, &w, dx);
     let omega = p.frame_yaw_rate;
     for (var i = 0u; i < layout_info.wheelsets; i++) {
-        let slot = layout_wheelsets[i];
+        let slot = layout_wheelset(i);
         let contact = contact_of(p, i, x);
         let o = 6u * slot.body;
         w[o] = w[o] + contact.force.x;
@@ -374,7 +404,7 @@ fn model_rhs(p: Params, turn_base: u32, x: ptr<function, State>, dx: ptr<functio
         }
     }
     for (var k = 0u; k < layout_info.bodies; k++) {
-        let b = layout_bodies[k];
+        let b = layout_body(k);
         let o = 6u * k;
         let m = b.mass;
         let ix = b.dof[0];

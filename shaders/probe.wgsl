@@ -8,9 +8,11 @@
 @group(0) @binding(7) var<storage, read_write> probe_out: array<f32>;
 
 // probe_in: N states of `layout_info.n_state` floats; probe_out: N derivatives. Model
-// parameters: cases[0], its frame turns the first `layout_info.elements` of case_turns.
+// parameters: cases[0], its layout and table, its frame turns the first
+// `layout_info.elements` of case_turns.
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn probe_rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
+    use_case_model(cases[0].layout_index, cases[0].table_index);
     let n_state = layout_info.n_state;
     let n = arrayLength(&probe_out) / n_state;
     if (gid.x >= n) {

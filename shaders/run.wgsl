@@ -10,9 +10,10 @@
 // the host zeroes before a submission's last dispatch and reads back after it: zero means
 // the whole chunk is done. A case with a series (`series_every` > 0) writes a sample of
 // the series' state indices (`layout_info.series`) every `series_every` steps into its own
-// slot range of `series`. A diverging case only ever writes its own slots. The state of
-// case i is `state_x[i * n_state ..][.. n_state]`, loaded into a private `State` for a
-// dispatch and stored back at its end.
+// slot range of `series`. A diverging case only ever writes its own slots. A case names
+// its layout and table (`layout_index`, `table_index`); its state is `state_x[state_base ..][..
+// n_state]` (its layout's `n_state`), loaded into a private `State` for a dispatch and
+// stored back at its end.
 // Uses rk4.wgsl and peaks.wgsl.
 // Host wrapper: src/gpu/run.rs. Its structs (`CaseParams` = `GpuCase`, `CaseState` =
 // `GpuState`, `SeriesSample` = `GpuSeriesSample`, `Control` = `GpuControl`) and constants
@@ -27,7 +28,7 @@
 @group(0) @binding(8) var<storage, read_write> running: atomic<u32>;
 // The series of the chunk's chosen cases (one sample, never written, when none is chosen).
 @group(0) @binding(9) var<storage, read_write> series: array<SeriesSample>;
-// The cases' states, `layout_info.n_state` floats each.
+// The cases' states, each its layout's `n_state` floats from its `state_base`.
 @group(0) @binding(16) var<storage, read_write> state_x: array<f32>;
 
 // Series value `k`: the state entry `layout_info.series[k]`, 0 where there is none.
@@ -81,8 +82,8 @@ fn stop_reason(c: CaseParams, x: ptr<function, State>, s: f32,
     // the table gives without them.
     var flanging = false;
     for (var i = 0u; i < layout_info.wheelsets; i++) {
-        let slot = layout_wheelsets[i];
-        let b = layout_bodies[slot.body];
+        let slot = layout_wheelset(i);
+        let b = layout_body(slot.body);
         let y_rel = state_at(x, b.dof[1]) - state_at(x, slot.track_lateral);
         let yaw = state_at(x, b.dof[5]);
         if (abs(y_rel) > c.y_limit) {
@@ -123,10 +124,11 @@ fn run_cases(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let c = cases[index];
+    use_case_model(c.layout_index, c.table_index);
     var tr = trackers[index];
     let n_state = layout_info.n_state;
-    let base = index * n_state;
-    let turn_base = index * layout_info.elements;
+    let base = c.state_base;
+    let turn_base = c.turn_base;
     var x: State;
     for (var k = 0u; k < n_state; k++) {
         x[k] = state_x[base + k];

@@ -3,6 +3,9 @@
 // (`GpuTableInfo`) and `ENTRY_FIELDS`, `WHEEL_FIELDS`, `SHAPE_BASE` come from the generated
 // prelude (src/gpu/prelude.rs).
 //
+// The batch's tables lie one after the other in `table_data`, table k's grid and start in
+// `table_infos[k]`; an entry point sets `table_info` to its case's table before it samples.
+//
 // The table is `ENTRY_FIELDS` f32 per (yaw, y_rel) entry, yaw-major: roll, height shift,
 // then both wheels (rolling radius, contact angle, arm, lead, approach, coeff_a, coeff_b,
 // c11, c22, c23, then the patch shape: paraboloid, bound, offset, 17 length and 17
@@ -10,7 +13,9 @@
 // `PatchShape` of fastsim.wgsl, the stage before this one).
 
 @group(0) @binding(0) var<storage, read> table_data: array<f32>;
-@group(0) @binding(1) var<uniform> table_info: TableInfo;
+@group(0) @binding(1) var<storage, read> table_infos: array<TableInfo>;
+// The table of the invocation's case (`use_case_tables`).
+var<private> table_info: TableInfo;
 
 struct WheelEntry {
     rolling_radius: f32,
@@ -134,11 +139,12 @@ fn table_sample(y_rel: f32, yaw: f32) -> TableSample {
     let i = cy.index;
     let fy = cy.frac;
     let fk = ck.frac;
+    let base = info.data_base;
     let c = TableWeights(
-        (k * info.y_count + i) * ENTRY_FIELDS,
-        (k * info.y_count + i + 1u) * ENTRY_FIELDS,
-        (k1 * info.y_count + i) * ENTRY_FIELDS,
-        (k1 * info.y_count + i + 1u) * ENTRY_FIELDS,
+        base + (k * info.y_count + i) * ENTRY_FIELDS,
+        base + (k * info.y_count + i + 1u) * ENTRY_FIELDS,
+        base + (k1 * info.y_count + i) * ENTRY_FIELDS,
+        base + (k1 * info.y_count + i + 1u) * ENTRY_FIELDS,
         (1.0 - fk) * (1.0 - fy),
         (1.0 - fk) * fy,
         fk * (1.0 - fy),

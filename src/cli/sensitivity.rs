@@ -5,13 +5,13 @@
 //! indices, the distribution functions of v_n and v_c.
 
 use super::engine_args::BackendChoice;
-use crate::ensemble::{Backend, CpuBackend, Shard};
+use crate::ensemble::{Backend, CpuBackend, MemberBackend, Shard};
 use crate::error::InputError;
-use crate::gpu::{GpuBackend, GpuOptions};
+use crate::gpu::{GpuBackend, GpuContext, GpuOptions};
 use crate::report::writer::{json_text, write_text};
 use crate::report::{svg, Panel, Series, Style};
 use crate::sensitivity::evaluate::{BaseVehicle, SampleOutputs};
-use crate::sensitivity::run::{run, samples, RunOptions};
+use crate::sensitivity::run::{run, samples, RunOptions, Runner};
 use crate::sensitivity::spec::{Ensemble, Method};
 use crate::sensitivity::summary::{
     summarise, table, InputIndices, OutOfRange, ReadOutput, Summary,
@@ -39,11 +39,13 @@ pub struct SensitivityArgs {
     /// Sampling method; default: the ensemble's.
     #[arg(long, value_enum)]
     pub method: Option<Method>,
-    /// Who runs each sample's simulations: cpu (one sample per thread), or gpu (one sample
-    /// at a time, each run of its v_n search a batch of one case).
+    /// Who runs each sample's simulations: cpu (one sample per thread), or gpu (the samples
+    /// in groups, set up on the CPU threads, each round of their v_n searches one batch of
+    /// every sample's next run, each sample with its own tables and vehicle on the device).
     #[arg(long, value_enum, default_value_t = BackendChoice::Cpu)]
     pub backend: BackendChoice,
-    /// CPU worker threads, one sample each (0 = one per core).
+    /// CPU worker threads, one sample each, or the samples' set-up with `--backend gpu`
+    /// (0 = one per core).
     #[arg(
         long,
         default_value_t = 0,
@@ -137,25 +139,46 @@ pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
         )
         .into());
     }
-    let factory = move |sim: Simulation| -> anyhow::Result<Box<dyn Backend>> {
-        Ok(match choice {
-            BackendChoice::Gpu => Box::new(GpuBackend::new(sim, GpuOptions::default())?),
-            _ => Box::new(CpuBackend::new(sim, 1)),
-        })
-    };
     let options = RunOptions {
-        // One device, one sample at a time.
-        threads: if choice == BackendChoice::Gpu {
-            1
-        } else {
-            args.threads
-        },
+        threads: args.threads,
         resume: args.resume,
         shard,
         output: args.output.clone(),
         progress: true,
     };
-    let (outputs, path) = run(&ensemble, &base, &design, &factory, &options)?;
+    let (outputs, path) = if choice == BackendChoice::Gpu {
+        let gpu = GpuOptions::default();
+        let context = GpuContext::new(&gpu.adapter).map_err(|e| anyhow::anyhow!("{e}"))?;
+        eprintln!(
+            "sensitivity: samples in lockstep batches on {}",
+            context.name()
+        );
+        let members =
+            move |sims: &[Simulation]| -> anyhow::Result<(usize, Box<dyn MemberBackend>)> {
+                let taken = GpuBackend::members_that_fit(&context, sims);
+                let members = sims[..taken].to_vec();
+                let backend = GpuBackend::with_members(context.clone(), members, gpu.clone())?;
+                Ok((taken, Box::new(backend)))
+            };
+        run(
+            &ensemble,
+            &base,
+            &design,
+            Runner::Lockstep(&members),
+            &options,
+        )?
+    } else {
+        let one_thread = |sim: Simulation| -> anyhow::Result<Box<dyn Backend>> {
+            Ok(Box::new(CpuBackend::new(sim, 1)))
+        };
+        run(
+            &ensemble,
+            &base,
+            &design,
+            Runner::PerSample(&one_thread),
+            &options,
+        )?
+    };
     eprintln!("wrote {}", path.display());
     if shard != Shard::all() {
         eprintln!("sharded run: join the shards with the same command, unsharded, with --resume");

@@ -1,6 +1,9 @@
 //! Who runs a batch: the [`Simulator`] of one case, the [`Backend`] trait every batch runner
 //! implements (the CPU here, the GPU in `crate::gpu`), and [`CpuBackend`], a rayon pool over
 //! cases. Both traits can record the decimated series of chosen cases ([`SeriesRequest`]).
+//! A [`MemberBackend`] holds several simulators (members: an ensemble's samples, each its own
+//! vehicle and tables) and runs a batch whose cases each name theirs ([`MemberCase`]);
+//! [`CpuMembers`] is the CPU's.
 
 use super::case::Case;
 use super::series::{SeriesRequest, SeriesSpec};
@@ -90,14 +93,15 @@ impl<S: Simulator> CpuBackend<S> {
     pub fn new(simulator: S, threads: usize) -> CpuBackend<S> {
         CpuBackend { simulator, threads }
     }
+}
 
-    fn pool(&self) -> anyhow::Result<rayon::ThreadPool> {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(self.threads)
-            .thread_name(|i| format!("railstab-cpu-{i}"))
-            .build()
-            .map_err(|e| anyhow::anyhow!("cannot start {} worker threads: {e}", self.threads))
-    }
+/// A rayon pool of `threads` workers (0: one per logical core).
+fn pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(|i| format!("railstab-cpu-{i}"))
+        .build()
+        .map_err(|e| anyhow::anyhow!("cannot start {threads} worker threads: {e}"))
 }
 
 impl<S: Simulator> Backend for CpuBackend<S> {
@@ -121,7 +125,7 @@ impl<S: Simulator> Backend for CpuBackend<S> {
         on_done: &mut OnDone<'_>,
     ) -> anyhow::Result<()> {
         series.validate()?;
-        let pool = self.pool()?;
+        let pool = pool(self.threads)?;
         let stop = AtomicBool::new(false);
         let (sender, receiver) = mpsc::channel::<(usize, Summary)>();
         std::thread::scope(|scope| {
@@ -164,4 +168,56 @@ fn run_parallel<S: Simulator>(
             // A closed channel means the receiver stopped: nothing left to report to.
             let _ = sender.send((index, summary));
         });
+}
+
+/// A case of member `member`: the index of its simulator in a [`MemberBackend`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MemberCase {
+    pub member: usize,
+    pub case: Case,
+}
+
+/// Runs one batch of cases of several simulators (members), each case with its own; every
+/// case is reported once (its index in `cases`) unless `run_members` returns an error.
+pub trait MemberBackend {
+    /// What runs the batch, for messages.
+    fn name(&self) -> String;
+
+    fn run_members(&self, cases: &[MemberCase], on_done: &mut OnDone<'_>) -> anyhow::Result<()>;
+}
+
+/// The CPU's [`MemberBackend`]: the cases in parallel on a rayon pool of `threads`, each on
+/// its member.
+pub struct CpuMembers<S: Simulator> {
+    pub members: Vec<S>,
+    pub threads: usize,
+}
+
+impl<S: Simulator> MemberBackend for CpuMembers<S> {
+    fn name(&self) -> String {
+        format!("cpu ({} members)", self.members.len())
+    }
+
+    fn run_members(&self, cases: &[MemberCase], on_done: &mut OnDone<'_>) -> anyhow::Result<()> {
+        use rayon::prelude::*;
+        let pool = pool(self.threads)?;
+        let summaries: Vec<Summary> = pool.install(|| {
+            cases
+                .par_iter()
+                .with_max_len(1)
+                .map(|c| match self.members.get(c.member) {
+                    Some(member) => simulate_guarded(member, &c.case),
+                    None => Summary::failed(format!(
+                        "member {} of a backend of {} simulators",
+                        c.member,
+                        self.members.len()
+                    )),
+                })
+                .collect()
+        });
+        for (index, summary) in summaries.into_iter().enumerate() {
+            on_done(index, summary)?;
+        }
+        Ok(())
+    }
 }

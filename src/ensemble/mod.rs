@@ -21,7 +21,8 @@ pub mod series;
 pub mod summary;
 
 pub use backend::{
-    simulate_guarded, simulate_guarded_with_series, Backend, CpuBackend, OnDone, Simulator,
+    simulate_guarded, simulate_guarded_with_series, Backend, CpuBackend, CpuMembers, MemberBackend,
+    MemberCase, OnDone, Simulator,
 };
 pub use case::{Case, CaseKey, KEY_COLUMNS};
 pub use fallback::{DeviceBackend, DeviceFailure, Fallback};

@@ -8,6 +8,12 @@
 //! `failed`, the message names the chunk and the device error); other chunks go on. As a
 //! [`DeviceBackend`] (what `--backend auto` runs, inside a [`crate::ensemble::Fallback`]) it
 //! stops at the first device error instead, leaving the rest of the batch to the CPU.
+//!
+//! A backend may hold several simulations at once (its *members*: an ensemble's samples,
+//! each its own vehicle values and contact tables): their layouts and tables lie on the
+//! device side by side, each case names its member ([`MemberCase`]; the backend is a
+//! [`MemberBackend`]), and one batch runs cases of every member together. As a
+//! [`Backend`] it runs its first member's cases.
 
 use super::context::{AdapterSelector, GpuContext, GpuError};
 use super::model::{self, GpuLayout, GpuLayoutInfo, GpuTurn};
@@ -17,8 +23,8 @@ use super::shaders;
 use super::table::GpuTable;
 use crate::classify::{classify_run, Tolerances, DEFAULT_MIN_SWING_M};
 use crate::ensemble::{
-    Backend, Case, CaseSeries, DeviceBackend, DeviceFailure, OnDone, SeriesPlan, SeriesRequest,
-    SeriesSample, SeriesSpec, Summary,
+    Backend, Case, CaseSeries, DeviceBackend, DeviceFailure, MemberBackend, MemberCase, OnDone,
+    SeriesPlan, SeriesRequest, SeriesSample, SeriesSpec, Summary,
 };
 use crate::simulate::{series_state_indices, Precision, Simulation, StepPlan};
 use std::ops::Range;
@@ -103,15 +109,15 @@ struct Ready {
     series: Option<SeriesPlan>,
 }
 
-/// The GPU backend: a device, the batch pipeline compiled for the simulation's layout's
-/// state capacity, the contact table and the layout on the device, and the simulation the
-/// cases are set up with.
+/// The GPU backend: a device, the batch pipeline compiled for the largest member layout's
+/// state capacity, the members' contact tables and layouts on the device, and the
+/// simulations (members) the cases are set up with.
 pub struct GpuBackend {
     pub context: GpuContext,
     pipeline: RunPipeline,
     table: GpuTable,
     layout: GpuLayout,
-    simulation: Simulation,
+    simulations: Vec<Simulation>,
     pub options: GpuOptions,
     stats: Mutex<GpuStats>,
 }
@@ -129,25 +135,62 @@ impl GpuBackend {
         simulation: Simulation,
         options: GpuOptions,
     ) -> Result<GpuBackend, GpuError> {
-        let sim = &simulation;
-        let info = GpuLayoutInfo::new(
-            &sim.layout_f32,
-            sim.observed_state(),
-            series_state_indices(&sim.layout, sim.observed_wheelset),
-            sim.conical_law(),
-        );
-        let layout = GpuLayout::upload(&context, &sim.layout_f32, &info)?;
+        GpuBackend::with_members(context, vec![simulation], options)
+    }
+
+    /// The backend of several simulations (members; at least one) on an opened device:
+    /// an error when their tables do not fit one storage binding together
+    /// ([`Self::members_that_fit`]).
+    pub fn with_members(
+        context: GpuContext,
+        simulations: Vec<Simulation>,
+        options: GpuOptions,
+    ) -> Result<GpuBackend, GpuError> {
+        let infos: Vec<(&crate::model::Layout<f32>, GpuLayoutInfo)> = simulations
+            .iter()
+            .map(|sim| {
+                let info = GpuLayoutInfo::new(
+                    &sim.layout_f32,
+                    sim.observed_state(),
+                    series_state_indices(&sim.layout, sim.observed_wheelset),
+                    sim.conical_law(),
+                );
+                (&sim.layout_f32, info)
+            })
+            .collect();
+        let layout = GpuLayout::upload(&context, &infos)?;
+        let tables: Vec<_> = simulations.iter().map(|s| &s.table_f32).collect();
+        let table = GpuTable::upload(&context, &tables)?;
         let pipeline = RunPipeline::new(&context, &shaders::batch_module(layout.capacity))?;
-        let table = GpuTable::upload(&context, &simulation.table_f32);
         Ok(GpuBackend {
             context,
             pipeline,
             table,
             layout,
-            simulation,
+            simulations,
             options,
             stats: Mutex::new(GpuStats::default()),
         })
+    }
+
+    /// How many of `simulations`, from the first on, fit one backend together on `context`
+    /// (their tables in one storage binding); at least one.
+    pub fn members_that_fit(context: &GpuContext, simulations: &[Simulation]) -> usize {
+        let limit = context
+            .limits
+            .max_storage_buffer_binding_size
+            .min(context.limits.max_buffer_size);
+        let mut bytes = 0u64;
+        let fit = simulations.iter().take_while(|s| {
+            bytes += super::table::data_bytes(&[&s.table_f32]);
+            bytes <= limit
+        });
+        fit.count().max(1)
+    }
+
+    /// The simulations the backend holds.
+    pub fn members(&self) -> &[Simulation] {
+        &self.simulations
     }
 
     /// Totals over every chunk this backend has run.
@@ -160,12 +203,13 @@ impl GpuBackend {
     /// the frame turns, by the layout).
     pub fn chunk_capacity(&self) -> usize {
         let limits = &self.context.limits;
-        let layout = &self.simulation.layout;
+        let largest =
+            |of: fn(&Simulation) -> usize| self.simulations.iter().map(of).max().unwrap_or(0);
         let record = [
             std::mem::size_of::<GpuTracker>(),
             std::mem::size_of::<GpuCase>(),
-            std::mem::size_of::<f32>() * layout.n_state,
-            std::mem::size_of::<GpuTurn>() * layout.elements.len(),
+            std::mem::size_of::<f32>() * largest(|s| s.layout.n_state),
+            std::mem::size_of::<GpuTurn>() * largest(|s| s.layout.elements.len()),
         ]
         .into_iter()
         .max()
@@ -184,11 +228,14 @@ impl GpuBackend {
     }
 
     /// RK4 steps per dispatch for a chunk of `cases` cases. On a software adapter
-    /// (llvmpipe/lavapipe) at most [`software_steps_per_dispatch`] of the layout.
+    /// (llvmpipe/lavapipe) at most [`software_steps_per_dispatch`] of every member's layout.
     fn steps_per_dispatch(&self, cases: usize) -> u32 {
         let steps = (self.options.work_per_dispatch / cases.max(1) as u64).clamp(8, 4096) as u32;
         if self.context.adapter.info.device_type == wgpu::DeviceType::Cpu {
-            steps.min(software_steps_per_dispatch(&self.simulation.layout_f32))
+            let layouts = self.simulations.iter().map(|s| &s.layout_f32);
+            layouts
+                .map(software_steps_per_dispatch)
+                .fold(steps, u32::min)
         } else {
             steps
         }
@@ -225,14 +272,22 @@ impl GpuBackend {
         chunks
     }
 
-    /// Sets one case up for the GPU (the CPU f32 path's model, plan and initial state).
+    /// Sets one case of member `member` up for the GPU (the CPU f32 path's model, plan and
+    /// initial state).
     fn ready(
         &self,
         index: usize,
+        member: usize,
         case: &Case,
         series: Option<SeriesSpec>,
     ) -> Result<Ready, String> {
-        let sim = &self.simulation;
+        let Some(sim) = self.simulations.get(member) else {
+            return Err(format!(
+                "member {member} of a backend of {} simulations",
+                self.simulations.len()
+            ));
+        };
+        let member = u32::try_from(member).map_err(|e| e.to_string())?;
         let prepared = sim
             .prepare(case, Precision::F32)
             .map_err(|e| e.to_string())?;
@@ -277,7 +332,10 @@ impl GpuBackend {
                 series_every: series.map_or(0, |s| s.every.min(u32::MAX as u64) as u32),
                 series_base: 0,
                 series_slots: slots as u32,
-                _pad: 0,
+                layout_index: member,
+                table_index: member,
+                state_base: 0,
+                turn_base: 0,
             },
             state: GpuState::start(),
             x0: prepared.x0.iter().map(|&v| v as f32).collect(),
@@ -299,10 +357,14 @@ impl GpuBackend {
         on_done: &mut OnDone<'_>,
     ) -> anyhow::Result<Result<(), String>> {
         let mut cases: Vec<GpuCase> = chunk.iter().map(|r| r.case).collect();
-        let mut series_slots = 0u32;
-        for case in &mut cases {
+        let (mut series_slots, mut state_base, mut turn_base) = (0u32, 0u32, 0u32);
+        for (case, r) in cases.iter_mut().zip(chunk) {
             case.series_base = series_slots;
             series_slots += case.series_slots;
+            case.state_base = state_base;
+            state_base += r.x0.len() as u32;
+            case.turn_base = turn_base;
+            turn_base += r.turns.len() as u32;
         }
         let states: Vec<GpuState> = chunk.iter().map(|r| r.state).collect();
         let x: Vec<f32> = chunk.iter().flat_map(|r| r.x0.iter().copied()).collect();
@@ -366,7 +428,7 @@ impl GpuBackend {
     /// ends the run and is returned with the cases not reported.
     fn run_chunks(
         &self,
-        cases: &[Case],
+        cases: &[(usize, &Case)],
         series: &SeriesRequest,
         on_done: &mut OnDone<'_>,
         stop_at_device_error: bool,
@@ -376,7 +438,7 @@ impl GpuBackend {
         let prepared: Vec<Result<Ready, String>> = cases
             .par_iter()
             .enumerate()
-            .map(|(index, case)| self.ready(index, case, series.for_case(index)))
+            .map(|(index, &(member, case))| self.ready(index, member, case, series.for_case(index)))
             .collect();
         let mut ready = Vec::with_capacity(cases.len());
         for (index, item) in prepared.into_iter().enumerate() {
@@ -443,7 +505,8 @@ impl Backend for GpuBackend {
         series: &SeriesRequest,
         on_done: &mut OnDone<'_>,
     ) -> anyhow::Result<()> {
-        self.run_chunks(cases, series, on_done, false).map(|_| ())
+        self.run_chunks(&first_member(cases), series, on_done, false)
+            .map(|_| ())
     }
 }
 
@@ -454,6 +517,32 @@ impl DeviceBackend for GpuBackend {
         series: &SeriesRequest,
         on_done: &mut OnDone<'_>,
     ) -> anyhow::Result<Option<DeviceFailure>> {
-        self.run_chunks(cases, series, on_done, true)
+        self.run_chunks(&first_member(cases), series, on_done, true)
     }
+}
+
+/// Runs the cases, each with its member's simulation, in one batch (chunked as the device
+/// needs).
+impl MemberBackend for GpuBackend {
+    fn name(&self) -> String {
+        format!(
+            "{} ({} members)",
+            self.context.name(),
+            self.simulations.len()
+        )
+    }
+
+    fn run_members(&self, cases: &[MemberCase], on_done: &mut OnDone<'_>) -> anyhow::Result<()> {
+        let members = cases
+            .iter()
+            .map(|c| (c.member, &c.case))
+            .collect::<Vec<_>>();
+        self.run_chunks(&members, &SeriesRequest::none(), on_done, false)
+            .map(|_| ())
+    }
+}
+
+/// `cases` as cases of the first member.
+fn first_member(cases: &[Case]) -> Vec<(usize, &Case)> {
+    cases.iter().map(|c| (0, c)).collect()
 }

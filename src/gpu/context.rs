@@ -132,7 +132,8 @@ pub fn select(adapters: &[AdapterSummary], selector: &AdapterSelector) -> Result
     found.ok_or_else(|| GpuError::NoMatch(selector.to_string()))
 }
 
-/// The device everything runs on.
+/// The device everything runs on (a clone shares the device and its queue).
+#[derive(Clone)]
 pub struct GpuContext {
     pub adapter: AdapterSummary,
     pub device: wgpu::Device,

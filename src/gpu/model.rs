@@ -74,10 +74,16 @@ pub struct GpuLayoutInfo => LayoutInfo {
     pub law: u32,
     /// The conical-wheel law's parameters (zero with the tables).
     pub conical: ConicalLaw<f32>,
+    /// Where the layout's bodies, elements, piecewise points and wheelset slots start in
+    /// the batch's arrays ([`GpuLayout::upload`] sets them).
+    pub body_base: u32,
+    pub element_base: u32,
+    pub point_base: u32,
+    pub wheelset_base: u32,
     pub _pad: [u32; 1],
 }
 }
-const _: () = assert!(std::mem::size_of::<GpuLayoutInfo>() == 24 * 4);
+const _: () = assert!(std::mem::size_of::<GpuLayoutInfo>() == 28 * 4);
 
 impl GpuLayoutInfo {
     /// The header of `layout`, observing state `observed`, with the series of `series`, and
@@ -99,6 +105,10 @@ impl GpuLayoutInfo {
             series: series.map(|k| k.map_or(ABSENT, index)),
             law: conical.is_some() as u32,
             conical: conical.unwrap_or(bytemuck::Zeroable::zeroed()),
+            body_base: 0,
+            element_base: 0,
+            point_base: 0,
+            wheelset_base: 0,
             _pad: [0; 1],
         }
     }
@@ -161,7 +171,9 @@ pub fn loop_iterations_per_step(layout: &Layout<f32>) -> u64 {
     4 * rhs + 4 * layout.n_state as u64
 }
 
-/// The layout on the device (bindings 10-14 of the batch and probe modules).
+/// The layouts of a batch on the device (bindings 10-14 of the batch and probe modules):
+/// each layout's bodies, elements, points and wheelset slots one run of each array, its
+/// header (with those runs' starts) entry `k` of `info` for the cases with `layout = k`.
 #[derive(Debug)]
 pub struct GpuLayout {
     pub info: wgpu::Buffer,
@@ -169,35 +181,54 @@ pub struct GpuLayout {
     pub elements: wgpu::Buffer,
     pub points: wgpu::Buffer,
     pub wheelsets: wgpu::Buffer,
-    /// The state capacity the kernel for this layout is compiled with.
+    /// The state capacity the kernel for these layouts is compiled with (the largest
+    /// layout's).
     pub capacity: usize,
 }
 
 /// `items`, or one zeroed item where there is none (a binding cannot be empty).
-fn at_least_one<T: bytemuck::Pod>(items: &[T]) -> Vec<T> {
+fn at_least_one<T: bytemuck::Pod>(items: Vec<T>) -> Vec<T> {
     if items.is_empty() {
         vec![T::zeroed()]
     } else {
-        items.to_vec()
+        items
     }
 }
 
 impl GpuLayout {
-    /// Uploads `layout` with its header `info`.
+    /// Uploads `layouts`, each with its header (whose array starts are set here).
     pub fn upload(
         ctx: &GpuContext,
-        layout: &Layout<f32>,
-        info: &GpuLayoutInfo,
+        layouts: &[(&Layout<f32>, GpuLayoutInfo)],
     ) -> Result<GpuLayout, GpuError> {
-        check_layout(layout)?;
+        let start = |n: usize| u32::try_from(n).expect("a layout array index fits u32");
+        let (mut bodies, mut elements, mut points, mut wheelsets) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut infos = Vec::with_capacity(layouts.len());
+        let mut capacity = MIN_CAPACITY;
+        for (layout, info) in layouts {
+            check_layout(layout)?;
+            infos.push(GpuLayoutInfo {
+                body_base: start(bodies.len()),
+                element_base: start(elements.len()),
+                point_base: start(points.len()),
+                wheelset_base: start(wheelsets.len()),
+                ..*info
+            });
+            bodies.extend_from_slice(&layout.bodies);
+            elements.extend_from_slice(&layout.elements);
+            points.extend_from_slice(&layout.points);
+            wheelsets.extend_from_slice(&layout.wheelsets);
+            capacity = capacity.max(state_capacity(layout.n_state));
+        }
         let none = wgpu::BufferUsages::empty();
         Ok(GpuLayout {
-            info: ctx.storage("railstab layout info", std::slice::from_ref(info), none),
-            bodies: ctx.storage("railstab bodies", &at_least_one(&layout.bodies), none),
-            elements: ctx.storage("railstab elements", &at_least_one(&layout.elements), none),
-            points: ctx.storage("railstab points", &at_least_one(&layout.points), none),
-            wheelsets: ctx.storage("railstab wheelsets", &at_least_one(&layout.wheelsets), none),
-            capacity: state_capacity(layout.n_state),
+            info: ctx.storage("railstab layout infos", &at_least_one(infos), none),
+            bodies: ctx.storage("railstab bodies", &at_least_one(bodies), none),
+            elements: ctx.storage("railstab elements", &at_least_one(elements), none),
+            points: ctx.storage("railstab points", &at_least_one(points), none),
+            wheelsets: ctx.storage("railstab wheelsets", &at_least_one(wheelsets), none),
+            capacity,
         })
     }
 

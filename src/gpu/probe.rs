@@ -131,7 +131,7 @@ pub fn rhs_with_capacity(
             reason: format!("a state of {} values for {n_state} states", x.len()),
         });
     }
-    let table = GpuTable::upload(ctx, &model.table);
+    let table = GpuTable::upload(ctx, &[&model.table])?;
     let info = GpuLayoutInfo::new(
         &model.layout,
         model.observed,
@@ -140,7 +140,7 @@ pub fn rhs_with_capacity(
     );
     let layout = GpuLayout {
         capacity,
-        ..GpuLayout::upload(ctx, &model.layout, &info)?
+        ..GpuLayout::upload(ctx, &[(&model.layout, info)])?
     };
     let mut turns = model::turns(&model.layout, model.params.curvature);
     if turns.is_empty() {

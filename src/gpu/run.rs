@@ -37,10 +37,17 @@ pub struct GpuCase => CaseParams {
     pub series_base: u32,
     /// The case's slots (most samples it records).
     pub series_slots: u32,
-    pub _pad: u32,
+    /// The case's layout and contact table (their index in the batch's [`GpuLayout`] and
+    /// [`GpuTable`]).
+    pub layout_index: u32,
+    pub table_index: u32,
+    /// Where the case's state vector starts in the chunk's state buffer, and its frame
+    /// turns in the chunk's turns ([`RunPipeline::run_chunk`] sets both).
+    pub state_base: u32,
+    pub turn_base: u32,
 }
 }
-const _: () = assert!(std::mem::size_of::<GpuCase>() == 31 * 4);
+const _: () = assert!(std::mem::size_of::<GpuCase>() == 34 * 4);
 
 /// Case still running, finished its distance, stopped by a stop criterion, or stopped
 /// because it settled (`CaseState::status`; WGSL constants of the same names).
@@ -152,8 +159,9 @@ pub fn grid(count: u32, max_per_dimension: u32) -> (u32, u32, u32) {
 }
 
 /// One chunk's cases as the kernel takes them: parameters and run states, their state
-/// vectors one after the other (`n_state` each), their frame turns (`n_elements` each), and
-/// the series slots their `series_base`/`series_slots` ranges take in all.
+/// vectors one after the other (each its layout's `n_state`, from its `state_base`), their
+/// frame turns (each its layout's element count, from its `turn_base`), and the series
+/// slots their `series_base`/`series_slots` ranges take in all.
 #[derive(Debug, Clone, Copy)]
 pub struct ChunkCases<'a> {
     pub cases: &'a [GpuCase],
@@ -309,11 +317,16 @@ impl RunPipeline {
                 break;
             }
         }
-        let n_state = chunk.x.len() / cases.len().max(1);
         let x: Vec<f32> = ctx.read_back("reading the state vectors", &buffers.x)?;
+        let ends = cases.iter().skip(1).map(|c| c.state_base as usize);
+        let x = cases
+            .iter()
+            .zip(ends.chain([chunk.x.len()]))
+            .map(|(c, end)| x[c.state_base as usize..end].to_vec())
+            .collect();
         Ok(ChunkResult {
             states: ctx.read_back("reading the states", &buffers.states)?,
-            x: x.chunks(n_state.max(1)).map(<[f32]>::to_vec).collect(),
+            x,
             trackers: ctx.read_back("reading the peak records", &buffers.trackers)?,
             series: if series_slots == 0 {
                 Vec::new()

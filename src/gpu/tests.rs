@@ -524,11 +524,11 @@ fn wgsl_fastsim_matches_rust_kernel_on_creepage_grid() {
 }
 
 mod batch {
-    use super::super::{GpuBackend, GpuOptions};
+    use super::super::{GpuBackend, GpuContext, GpuOptions};
     use super::{gpu, hsfv1};
     use crate::classify::RunClass;
-    use crate::ensemble::{Backend, Case, Summary};
-    use crate::simulate::{Precision, StepSize};
+    use crate::ensemble::{Backend, Case, MemberBackend, MemberCase, Summary};
+    use crate::simulate::{Precision, Simulation, StepSize};
     use crate::track::{CantRule, Turn};
     use crate::vehicle::Dof;
 
@@ -746,6 +746,105 @@ mod batch {
                 close(&format!("{name} ptp"), i, g.ptp_m, c.ptp_m);
             }
         }
+    }
+
+    /// HSFV1 with a 1439 mm gauge: other contact tables for the same layout.
+    fn hsfv1_wide_gauge() -> Simulation {
+        let key: crate::vehicle::overrides::KeyPath = "track_geometry.gauge_m".parse().unwrap();
+        let vehicle = crate::vehicle::Vehicle::from_toml_with(
+            crate::vehicle::HSFV1_TOML,
+            "hsfv1.toml",
+            &[(key, toml::Value::Float(1.439))],
+        )
+        .unwrap();
+        Simulation::from_profiles(vehicle, "s1002", "uic60").unwrap()
+    }
+
+    /// One backend holding five simulations (members) of four layouts and four tables —
+    /// HSFV1, HSFV1 with a wide gauge (its own tables), HSFV1 with every element law, on
+    /// rigid track, and the Cooperrider bogie (14 states beside HSFV1's 42) — runs a batch
+    /// that interleaves their cases, each case from its member's layout, table and state
+    /// length, and every case ends bit for bit where it ends on a backend of its member
+    /// alone (same final state and peak record), in two chunks as in one.
+    #[test]
+    fn members_of_one_batch_run_as_on_their_own_backends() {
+        let Some(ctx) = gpu() else {
+            return;
+        };
+        let members = vec![
+            hsfv1().clone(),
+            hsfv1_wide_gauge(),
+            super::hsfv1_with_every_element_law().clone(),
+            super::hsfv1_on_rigid_track().clone(),
+            super::cooperrider().clone(),
+        ];
+        assert_eq!(GpuBackend::members_that_fit(ctx, &members), members.len());
+        let runs = [(f64::INFINITY, 60.0, 6e-3), (600.0, 30.0, 3e-3)];
+        let mut cases = Vec::new();
+        for (radius_m, v_mps, y0_m) in runs {
+            for (member, sim) in members.iter().enumerate() {
+                let case = Case {
+                    dt_s: sim.step_rule(StepSize::Auto).dt_at(v_mps),
+                    ..case(radius_m, v_mps, y0_m, 40.0)
+                };
+                cases.push(MemberCase { member, case });
+            }
+        }
+        let together = |max_chunk_cases: usize| {
+            let options = GpuOptions {
+                max_chunk_cases,
+                ..GpuOptions::default()
+            };
+            let context = GpuContext::new(&options.adapter).unwrap();
+            let backend = GpuBackend::with_members(context, members.clone(), options).unwrap();
+            let mut out: Vec<Option<Summary>> = vec![None; cases.len()];
+            backend
+                .run_members(&cases, &mut |i, s| {
+                    assert!(out[i].replace(s).is_none(), "case {i} reported twice");
+                    Ok(())
+                })
+                .unwrap();
+            out.into_iter().map(Option::unwrap).collect::<Vec<_>>()
+        };
+        let one_chunk = together(usize::MAX);
+        let own: Vec<Summary> = members
+            .iter()
+            .enumerate()
+            .flat_map(|(member, sim)| {
+                let backend = GpuBackend::new(sim.clone(), GpuOptions::default()).unwrap();
+                let mine: Vec<(usize, Case)> = cases
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, c)| c.member == member)
+                    .map(|(i, c)| (i, c.case.clone()))
+                    .collect();
+                let alone = run(
+                    &backend,
+                    &mine.iter().map(|(_, c)| c.clone()).collect::<Vec<_>>(),
+                );
+                mine.into_iter()
+                    .map(|(i, _)| i)
+                    .zip(alone)
+                    .collect::<Vec<_>>()
+            })
+            .collect::<std::collections::BTreeMap<_, _>>()
+            .into_values()
+            .collect();
+        for (i, (g, alone)) in one_chunk.iter().zip(&own).enumerate() {
+            let member = cases[i].member;
+            eprintln!(
+                "case {i} (member {member}): together {} | alone {}",
+                g.status, alone.status
+            );
+            assert_eq!(g, alone, "case {i} of member {member}");
+            let n_state = members[member].layout.n_state;
+            assert_eq!(
+                g.final_state.as_ref().map(Vec::len),
+                Some(n_state),
+                "case {i}"
+            );
+        }
+        assert_eq!(together(3), one_chunk, "three cases per chunk");
     }
 
     #[test]

@@ -174,23 +174,107 @@ pub fn is_unstable(summary: &Summary) -> Result<bool, String> {
     }
 }
 
+/// A sample set up for its v_n search: its outputs so far (conicity, v_c), its notes, the
+/// search and the simulation its runs need (`None` where the sample has no search: it could
+/// not be set up, or its case grid could not be made).
+pub struct Prepared {
+    pub outputs: SampleOutputs,
+    notes: Vec<String>,
+    pub search: Option<VnSearch>,
+    pub simulation: Option<Simulation>,
+}
+
+impl Prepared {
+    /// Ends the sample's search without an answer, noting why (`v_n: why`).
+    pub fn fail_search(&mut self, why: String) {
+        if self.search.take().is_some() {
+            self.notes.push(format!("v_n: {why}"));
+        }
+        self.simulation = None;
+    }
+
+    /// The sample's outputs once its search (if any) has ended.
+    pub fn finish(self) -> SampleOutputs {
+        let Prepared {
+            mut outputs,
+            mut notes,
+            search,
+            ..
+        } = self;
+        if let Some(search) = search {
+            match search.found() {
+                Ok(found) => {
+                    outputs.runs = found.runs;
+                    outputs.v_n_mps = found.v_n_mps;
+                    outputs.v_s_mps = found.v_s_mps;
+                    outputs.class_at_v_n = found.class_at_v_n;
+                    outputs.v_n_above_range = found.v_n_mps.is_none();
+                    outputs.v_n_below_range = found.below_range;
+                    notes.extend(found.note);
+                }
+                Err(e) => notes.push(format!("v_n: {e}")),
+            }
+        }
+        if !notes.is_empty() {
+            outputs.note = Some(notes.join("; "));
+        }
+        outputs
+    }
+}
+
 /// Evaluates one sample with the values `values` (one per input, in the ensemble's order);
-/// the runs go to the backend `backend` makes for the sample's simulation.
+/// the runs go to the backend `backend` makes for the sample's simulation, one at a time.
 pub fn evaluate(
     ensemble: &Ensemble,
     base: &BaseVehicle,
     values: &[Value],
     backend: &BackendFactory<'_>,
 ) -> SampleOutputs {
-    let mut out = SampleOutputs::default();
+    let mut prepared = prepare(ensemble, base, values);
+    if let (Some(search), Some(sim)) = (prepared.search.as_mut(), prepared.simulation.take()) {
+        if let Err(e) = run_search(search, sim, backend) {
+            prepared.fail_search(format!("{e:#}"));
+        }
+    }
+    prepared.finish()
+}
+
+/// Runs `search` to its end, one run at a time on the backend `backend` makes for `sim`.
+fn run_search(
+    search: &mut VnSearch,
+    sim: Simulation,
+    backend: &BackendFactory<'_>,
+) -> anyhow::Result<()> {
+    let backend = backend(sim)?;
+    while let Some(case) = search.pending() {
+        let mut got = None;
+        backend.run(std::slice::from_ref(case), &mut |_, summary| {
+            got = Some(summary);
+            Ok(())
+        })?;
+        let summary = got.ok_or_else(|| anyhow::anyhow!("the backend returned no summary"))?;
+        search.record(summary);
+    }
+    Ok(())
+}
+
+/// Sets one sample up (vehicle, track, contact tables), finds its conicities and v_c, and
+/// readies its v_n search.
+pub fn prepare(ensemble: &Ensemble, base: &BaseVehicle, values: &[Value]) -> Prepared {
+    let mut prepared = Prepared {
+        outputs: SampleOutputs::default(),
+        notes: Vec::new(),
+        search: None,
+        simulation: None,
+    };
+    let (out, notes) = (&mut prepared.outputs, &mut prepared.notes);
     let s = match setup(ensemble, base, values) {
         Ok(s) => s,
         Err(why) => {
             out.note = Some(why);
-            return out;
+            return prepared;
         }
     };
-    let mut notes: Vec<String> = Vec::new();
     match conicities(&s) {
         Ok(c) => out.conicity = c,
         Err(why) => notes.push(format!("conicity: {why}")),
@@ -199,7 +283,8 @@ pub fn evaluate(
         Ok(t) => t,
         Err(e) => {
             out.note = Some(e);
-            return out;
+            notes.clear();
+            return prepared;
         }
     };
     let cache = base.table_cache.as_deref();
@@ -207,16 +292,36 @@ pub fn evaluate(
         Ok(sim) => sim,
         Err(e) => {
             out.note = Some(format!("tables: {e}"));
-            return out;
+            notes.clear();
+            return prepared;
         }
     };
     out.ok = true;
     if let Some(n) = &sim.table_note {
         notes.push(n.clone());
     }
+    linear_outputs(ensemble, &sim, &track, out, notes);
+    match VnSearch::new(ensemble, &s, &sim) {
+        Ok(search) => {
+            prepared.search = Some(search);
+            prepared.simulation = Some(sim);
+        }
+        Err(e) => notes.push(format!("v_n: {e:#}")),
+    }
+    prepared
+}
+
+/// v_c and its frequency, or the flag of the end of the search it lies beyond.
+fn linear_outputs(
+    ensemble: &Ensemble,
+    sim: &Simulation,
+    track: &Track,
+    out: &mut SampleOutputs,
+    notes: &mut Vec<String>,
+) {
     let q = &ensemble.search;
     match critical_speed(
-        |v| stationary_jacobian(&sim, &track, v),
+        |v| stationary_jacobian(sim, track, v),
         q.min_mps,
         q.max_mps,
         q.step_mps,
@@ -232,7 +337,7 @@ pub fn evaluate(
             // modes counts as stable, as in the search itself.
             let growth = |v: f64| {
                 stability_scan(
-                    |v| stationary_jacobian(&sim, &track, v),
+                    |v| stationary_jacobian(sim, track, v),
                     &[v],
                     &CriticalSpeedOptions::default(),
                 )
@@ -253,24 +358,6 @@ pub fn evaluate(
         }
         Err(e) => notes.push(format!("v_c: {e}")),
     }
-    match search_v_n(ensemble, &s, sim, backend) {
-        Ok(found) => {
-            out.runs = found.runs;
-            out.v_n_mps = found.v_n_mps;
-            out.v_s_mps = found.v_s_mps;
-            out.class_at_v_n = found.class_at_v_n;
-            out.v_n_above_range = found.v_n_mps.is_none();
-            out.v_n_below_range = found.below_range;
-            if let Some(n) = found.note {
-                notes.push(n);
-            }
-        }
-        Err(e) => notes.push(format!("v_n: {e:#}")),
-    }
-    if !notes.is_empty() {
-        out.note = Some(notes.join("; "));
-    }
-    out
 }
 
 /// tan γe at 1, 2, 3 mm of the sample's pair: rigid contact, wheelset roll neglected
@@ -283,92 +370,157 @@ fn conicities(s: &SampleSetup) -> Result<[Option<f64>; 3], String> {
 }
 
 /// What the v_n search found.
-struct Found {
-    v_n_mps: Option<f64>,
+pub struct Found {
+    pub v_n_mps: Option<f64>,
     /// The bottom speed's run did not settle.
-    below_range: bool,
-    v_s_mps: Option<f64>,
-    class_at_v_n: Option<String>,
-    runs: usize,
-    note: Option<String>,
+    pub below_range: bool,
+    pub v_s_mps: Option<f64>,
+    pub class_at_v_n: Option<String>,
+    pub runs: usize,
+    pub note: Option<String>,
 }
 
-fn search_v_n(
-    ensemble: &Ensemble,
-    s: &SampleSetup,
-    sim: Simulation,
-    backend: &BackendFactory<'_>,
-) -> anyhow::Result<Found> {
-    let q = &ensemble.search;
-    let speeds = parse_range(&format!("{}:{}:{}", q.min_mps, q.max_mps, q.step_mps))?;
-    let grid = CaseGrid {
-        radii: vec![s.radius_m],
-        speeds: speeds.clone(),
-        y0s: vec![q.y0_m],
-        yaw0s: vec![0.0],
-        turn: Turn::Right,
-        cant: s.cant,
-        distance_m: q.distance_m,
-        dt: sim.step_rule(StepSize::Auto),
-    };
-    let cases = grid.cases()?;
-    let backend = backend(sim)?;
-    let mut runs: Vec<(usize, Summary)> = Vec::new();
-    let mut run = |k: usize| -> anyhow::Result<bool> {
-        let mut got = None;
-        backend.run(
-            std::slice::from_ref::<Case>(&cases[k]),
-            &mut |_, summary| {
-                got = Some(summary);
-                Ok(())
-            },
-        )?;
-        let summary = got.ok_or_else(|| anyhow::anyhow!("the backend returned no summary"))?;
-        let unstable = is_unstable(&summary)
-            .map_err(|why| anyhow::anyhow!("the run at {} m/s: {why}", cases[k].v_mps))?;
-        runs.push((k, summary));
-        Ok(unstable)
-    };
-    let top = speeds.len() - 1;
-    let mut note = None;
-    let boundary = if !run(top)? {
-        note = Some(format!("v_n above {} m/s", speeds[top]));
-        None
-    } else {
-        // Invariant: `hi` unstable; every index <= `lo` taken as stable (index 0 is run
-        // once the bracket reaches it).
-        let (mut lo, mut hi) = (0usize, top);
-        while hi - lo > 1 {
-            let mid = lo + (hi - lo) / 2;
-            if run(mid)? {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        if hi == 1 && run(0)? {
-            hi = 0;
-        }
-        Some(hi)
-    };
-    let mut found = Found {
-        v_n_mps: boundary.map(|k| speeds[k]),
-        below_range: boundary == Some(0),
-        v_s_mps: None,
-        class_at_v_n: None,
-        runs: runs.len(),
-        note,
-    };
-    if let Some(k) = boundary {
-        let at = runs.iter().find(|(i, _)| *i == k).map(|(_, s)| s);
-        found.class_at_v_n = at.map(|s| s.status.to_string());
-        found.v_s_mps = runs
-            .iter()
-            .filter(|(i, s)| {
-                *i >= k && matches!(s.class(), Some(RunClass::Unbounded | RunClass::Irregular))
-            })
-            .map(|(i, _)| speeds[*i])
-            .min_by(f64::total_cmp);
+/// Where the search stands: the run it waits for next, or its end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Stage {
+    /// The top speed's run, first.
+    Top,
+    /// The bracket `lo..hi` (its middle next).
+    Bisect,
+    /// The bottom speed's run, when the bracket reaches it.
+    Bottom,
+    /// Ended: at the boundary `Some(k)` (v_n = speed `k`), or above the range (`None`).
+    Done(Option<usize>),
+}
+
+/// One sample's v_n bisection (see the module doc) as a state machine: [`Self::pending`] is
+/// the case to run next, [`Self::record`] takes its summary, until no case is pending;
+/// [`Self::found`] then gives the result. A run alone ([`evaluate`]) and many samples'
+/// searches in lockstep batches ([`super::lockstep`]) drive the same machine.
+#[derive(Debug, Clone)]
+pub struct VnSearch {
+    speeds: Vec<f64>,
+    cases: Vec<Case>,
+    stage: Stage,
+    /// Invariant in `Bisect`: `hi` unstable; every index <= `lo` taken as stable (index 0 is
+    /// run once the bracket reaches it).
+    lo: usize,
+    hi: usize,
+    runs: Vec<(usize, Summary)>,
+    /// Why the search ended without an answer (a run failed or was not classified).
+    error: Option<String>,
+}
+
+impl VnSearch {
+    /// The search of sample `s` on the speed grid of the ensemble's `[search]`.
+    fn new(ensemble: &Ensemble, s: &SampleSetup, sim: &Simulation) -> anyhow::Result<VnSearch> {
+        let q = &ensemble.search;
+        let speeds = parse_range(&format!("{}:{}:{}", q.min_mps, q.max_mps, q.step_mps))?;
+        let grid = CaseGrid {
+            radii: vec![s.radius_m],
+            speeds: speeds.clone(),
+            y0s: vec![q.y0_m],
+            yaw0s: vec![0.0],
+            turn: Turn::Right,
+            cant: s.cant,
+            distance_m: q.distance_m,
+            dt: sim.step_rule(StepSize::Auto),
+        };
+        let cases = grid.cases()?;
+        let top = speeds.len() - 1;
+        Ok(VnSearch {
+            speeds,
+            cases,
+            stage: Stage::Top,
+            lo: 0,
+            hi: top,
+            runs: Vec::new(),
+            error: None,
+        })
     }
-    Ok(found)
+
+    /// The speed index of the run the search waits for.
+    fn pending_index(&self) -> Option<usize> {
+        match self.stage {
+            Stage::Top => Some(self.speeds.len() - 1),
+            Stage::Bisect => Some(self.lo + (self.hi - self.lo) / 2),
+            Stage::Bottom => Some(0),
+            Stage::Done(_) => None,
+        }
+    }
+
+    /// The case to run next; `None` once the search has ended.
+    pub fn pending(&self) -> Option<&Case> {
+        self.pending_index().map(|k| &self.cases[k])
+    }
+
+    /// Takes the summary of the pending case's run.
+    pub fn record(&mut self, summary: Summary) {
+        let Some(k) = self.pending_index() else {
+            return;
+        };
+        let unstable = match is_unstable(&summary) {
+            Ok(unstable) => unstable,
+            Err(why) => {
+                self.error = Some(format!("the run at {} m/s: {why}", self.speeds[k]));
+                self.stage = Stage::Done(None);
+                return;
+            }
+        };
+        self.runs.push((k, summary));
+        self.stage = match self.stage {
+            Stage::Top if !unstable => Stage::Done(None),
+            Stage::Top | Stage::Bisect => {
+                if unstable {
+                    self.hi = k;
+                } else {
+                    self.lo = k;
+                }
+                if self.hi - self.lo > 1 {
+                    Stage::Bisect
+                } else if self.hi == 1 {
+                    Stage::Bottom
+                } else {
+                    Stage::Done(Some(self.hi))
+                }
+            }
+            Stage::Bottom => Stage::Done(Some(if unstable { 0 } else { self.hi })),
+            Stage::Done(at) => Stage::Done(at),
+        };
+    }
+
+    /// What the search found; an error where a run ended it without an answer, or where it
+    /// has not ended.
+    pub fn found(&self) -> Result<Found, String> {
+        if let Some(e) = &self.error {
+            return Err(e.clone());
+        }
+        let Stage::Done(boundary) = self.stage else {
+            return Err("the search did not end".into());
+        };
+        let top = self.speeds.len() - 1;
+        let mut found = Found {
+            v_n_mps: boundary.map(|k| self.speeds[k]),
+            below_range: boundary == Some(0),
+            v_s_mps: None,
+            class_at_v_n: None,
+            runs: self.runs.len(),
+            note: boundary
+                .is_none()
+                .then(|| format!("v_n above {} m/s", self.speeds[top])),
+        };
+        if let Some(k) = boundary {
+            let at = self.runs.iter().find(|(i, _)| *i == k).map(|(_, s)| s);
+            found.class_at_v_n = at.map(|s| s.status.to_string());
+            found.v_s_mps = self
+                .runs
+                .iter()
+                .filter(|(i, s)| {
+                    *i >= k && matches!(s.class(), Some(RunClass::Unbounded | RunClass::Irregular))
+                })
+                .map(|(i, _)| self.speeds[*i])
+                .min_by(f64::total_cmp);
+        }
+        Ok(found)
+    }
 }

@@ -8,12 +8,16 @@
 //! * [`indices`]: Saltelli's design and the first-order and total index estimators with
 //!   bootstrap intervals;
 //! * [`evaluate`]: one sample's v_c, v_n, v_s and equivalent conicities;
-//! * [`run`]: the samples on all cores into `samples.csv`, resumable and shardable;
+//! * [`lockstep`]: many samples' searches in rounds, each round one batch of a backend that
+//!   holds every sample's simulation (the GPU's way);
+//! * [`run`]: the samples on all cores (or in lockstep) into `samples.csv`, resumable and
+//!   shardable;
 //! * [`summary`]: bands, indices, `summary.json` and the printed ranking.
 
 pub mod distribution;
 pub mod evaluate;
 pub mod indices;
+pub mod lockstep;
 pub mod rng;
 pub mod run;
 pub mod sampling;

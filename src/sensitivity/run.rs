@@ -1,11 +1,12 @@
 //! The ensemble run: the design's samples ([`samples`]), each evaluated on its own
-//! ([`super::evaluate`]) on all CPU cores, and `samples.csv` written a row per finished sample
-//! as it goes. A run with `resume` keeps the rows already written (in `samples.csv` and in
+//! ([`super::evaluate`]) on all CPU cores or in lockstep batches ([`super::lockstep`]; see
+//! [`Runner`]), and `samples.csv` written a row per finished sample as it goes. A run with `resume` keeps the rows already written (in `samples.csv` and in
 //! the shards' `samples.shard-K-of-N.csv` of the output folder) after checking each against
 //! the design, and runs only the missing samples; a shard runs every N-th sample.
 
 use super::evaluate::{evaluate, BackendFactory, BaseVehicle, SampleOutputs};
 use super::indices::SaltelliDesign;
+use super::lockstep::{evaluate_in_lockstep, MembersFactory, GROUP_SAMPLES};
 use super::sampling::{full_grid, Sampler};
 use super::spec::{Ensemble, Method, Value, SAMPLE_COLUMNS};
 use crate::ensemble::progress::Progress;
@@ -317,6 +318,17 @@ fn shard_files(dir: &Path) -> Vec<PathBuf> {
     files
 }
 
+/// Who runs the samples' v_n searches.
+#[derive(Clone, Copy)]
+pub enum Runner<'a> {
+    /// Each sample on a backend of its own, as many samples at once as the run's threads
+    /// (the CPU: no sample waits for another).
+    PerSample(&'a BackendFactory<'a>),
+    /// The samples in groups, each group's runs in lockstep batches on backends that hold
+    /// many samples' simulations (the GPU: one batch per round instead of one per run).
+    Lockstep(&'a MembersFactory<'a>),
+}
+
 /// Runs the samples of `samples` this run owns (the shard's, less those already written
 /// when resuming) into `samples.csv` (shard in its name); every owned sample's outputs, by
 /// index, and the file.
@@ -324,7 +336,7 @@ pub fn run(
     ensemble: &Ensemble,
     base: &BaseVehicle,
     samples: &[Sample],
-    backend: &BackendFactory<'_>,
+    runner: Runner<'_>,
     options: &RunOptions,
 ) -> anyhow::Result<(BTreeMap<usize, SampleOutputs>, PathBuf)> {
     std::fs::create_dir_all(&options.output).map_err(|e| InputError::io(&options.output, e))?;
@@ -370,20 +382,33 @@ pub fn run(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()?;
-    let result: Result<(), InputError> = pool.install(|| {
-        pending.par_iter().try_for_each(|sample| {
-            let out = evaluate(ensemble, base, &sample.values, backend);
-            let text = csv_line(row(sample, &out));
-            let mut guard = writer.lock().expect("the writer is not poisoned");
-            guard
-                .0
-                .write_all(text.as_bytes())
-                .and_then(|_| guard.0.flush())
-                .map_err(|e| InputError::io(&path, e))?;
-            guard.1.push((sample.index, out));
-            progress.inc();
-            Ok(())
-        })
+    let record = |sample: &Sample, out: SampleOutputs| -> Result<(), InputError> {
+        let text = csv_line(row(sample, &out));
+        let mut guard = writer.lock().expect("the writer is not poisoned");
+        guard
+            .0
+            .write_all(text.as_bytes())
+            .and_then(|_| guard.0.flush())
+            .map_err(|e| InputError::io(&path, e))?;
+        guard.1.push((sample.index, out));
+        progress.inc();
+        Ok(())
+    };
+    let result: Result<(), InputError> = pool.install(|| match runner {
+        Runner::PerSample(backend) => pending.par_iter().try_for_each(|sample| {
+            record(sample, evaluate(ensemble, base, &sample.values, backend))
+        }),
+        Runner::Lockstep(members) => {
+            let values: Vec<&[Value]> = pending.iter().map(|s| s.values.as_slice()).collect();
+            evaluate_in_lockstep(
+                ensemble,
+                base,
+                &values,
+                GROUP_SAMPLES,
+                members,
+                &mut |k, out| record(pending[k], out),
+            )
+        }
     });
     progress.finish();
     result?;

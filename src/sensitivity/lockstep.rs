@@ -1,0 +1,248 @@
+//! Many samples' v_n searches in lockstep, the GPU's way of running an ensemble: the samples
+//! of a group are set up side by side on the CPU cores (contact tables, conicity, v_c:
+//! [`prepare`]), then each round runs the pending case of every sample still searching as
+//! one batch on a [`MemberBackend`] that holds the group's simulations (each sample its own
+//! vehicle values and tables), until no search waits for a run. A bisection over the
+//! default 96 speeds takes 7 or 8 rounds, so a group of 200 samples is some 8 batches of up
+//! to 200 cases instead of 1 400 batches of one. The searches are the same state machines
+//! ([`VnSearch`]) a sample alone runs ([`super::evaluate::evaluate`]), so the outputs are
+//! those of the per-sample runs on the same backend.
+
+use super::evaluate::{prepare, BaseVehicle, Prepared, SampleOutputs};
+use super::spec::{Ensemble, Value};
+use crate::ensemble::{MemberBackend, MemberCase, Summary};
+use crate::simulate::Simulation;
+use rayon::prelude::*;
+
+/// Makes a backend for the simulations from the first of `simulations` on: as many as it
+/// can hold (at least one), and how many that is.
+pub type MembersFactory<'a> =
+    dyn Fn(&[Simulation]) -> anyhow::Result<(usize, Box<dyn MemberBackend>)> + Sync + 'a;
+
+/// Samples set up at once (their simulations, about 3 MB each, held together).
+pub const GROUP_SAMPLES: usize = 256;
+
+/// Evaluates the samples `values` (each one value per input) in groups of at most `group`,
+/// their runs in lockstep batches on the backends `members` makes; `done(k, outputs)` gets
+/// each sample (`k` its index in `values`) as its group ends, and an error from it ends the
+/// run.
+pub fn evaluate_in_lockstep<E>(
+    ensemble: &Ensemble,
+    base: &BaseVehicle,
+    values: &[&[Value]],
+    group: usize,
+    members: &MembersFactory<'_>,
+    done: &mut dyn FnMut(usize, SampleOutputs) -> Result<(), E>,
+) -> Result<(), E> {
+    for (g, chunk) in values.chunks(group.max(1)).enumerate() {
+        let mut prepared: Vec<Prepared> = chunk
+            .par_iter()
+            .map(|v| prepare(ensemble, base, v))
+            .collect();
+        search_in_lockstep(&mut prepared, members);
+        for (k, p) in prepared.into_iter().enumerate() {
+            done(g * group.max(1) + k, p.finish())?;
+        }
+    }
+    Ok(())
+}
+
+/// Runs the searches of `prepared` to their ends, round by round.
+fn search_in_lockstep(prepared: &mut [Prepared], members: &MembersFactory<'_>) {
+    let searching: Vec<usize> = (0..prepared.len())
+        .filter(|&i| prepared[i].search.is_some() && prepared[i].simulation.is_some())
+        .collect();
+    let sims: Vec<Simulation> = searching
+        .iter()
+        .filter_map(|&i| prepared[i].simulation.take())
+        .collect();
+    let mut start = 0;
+    while start < sims.len() {
+        let (taken, backend) = match members(&sims[start..]) {
+            Ok((taken, backend)) => (taken.clamp(1, sims.len() - start), backend),
+            Err(e) => {
+                for &i in &searching[start..] {
+                    prepared[i].fail_search(format!("{e:#}"));
+                }
+                return;
+            }
+        };
+        let part = &searching[start..start + taken];
+        while run_round(prepared, part, backend.as_ref()) {}
+        start += taken;
+    }
+}
+
+/// One round: the pending case of every search among `part` (sample `part[m]` is member
+/// `m`) in one batch; false when none was pending.
+fn run_round(prepared: &mut [Prepared], part: &[usize], backend: &dyn MemberBackend) -> bool {
+    let (mut owners, mut cases) = (Vec::new(), Vec::new());
+    for (member, &i) in part.iter().enumerate() {
+        if let Some(case) = prepared[i].search.as_ref().and_then(|s| s.pending()) {
+            owners.push(i);
+            cases.push(MemberCase {
+                member,
+                case: case.clone(),
+            });
+        }
+    }
+    if cases.is_empty() {
+        return false;
+    }
+    let mut got: Vec<Option<Summary>> = vec![None; cases.len()];
+    let ran = backend.run_members(&cases, &mut |k, summary| {
+        if let Some(slot) = got.get_mut(k) {
+            *slot = Some(summary);
+        }
+        Ok(())
+    });
+    if let Err(e) = ran {
+        for &i in &owners {
+            prepared[i].fail_search(format!("{e:#}"));
+        }
+        return true;
+    }
+    for (&i, summary) in owners.iter().zip(got) {
+        let summary = summary.unwrap_or_else(|| Summary::failed("the backend returned no summary"));
+        if let Some(search) = prepared[i].search.as_mut() {
+            search.record(summary);
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ensemble::{Backend, CpuBackend, CpuMembers};
+
+    /// A friction and gauge grid of 4 samples on a short search (4 speeds, 600 m runs).
+    fn small_ensemble() -> Ensemble {
+        let text = r#"
+name = "lockstep test"
+vehicle = "hsfv1"
+wheel = "s1002"
+rail = "uic60"
+radius_m = inf
+[sampling]
+method = "grid"
+levels = 2
+seed = 1
+[search]
+min_mps = 40.0
+max_mps = 70.0
+step_mps = 10.0
+y0_m = 0.0045
+distance_m = 600.0
+[[input]]
+name = "friction"
+key = "contact.friction_coefficient"
+values = [0.2, 0.4]
+[[input]]
+name = "gauge"
+key = "track_geometry.gauge_m"
+values = [1.433, 1.437]
+"#;
+        Ensemble::from_toml_str(text, "lockstep.toml").unwrap()
+    }
+
+    /// The lockstep rounds on the CPU's member backend, in groups of 3 (so two groups, the
+    /// second of one sample) and with a factory that takes at most 2 members per backend,
+    /// give every sample exactly the outputs of its own per-sample search.
+    #[test]
+    fn lockstep_rounds_give_the_per_sample_outputs() {
+        let ensemble = small_ensemble();
+        let (text, file) = crate::vehicle::Vehicle::source("hsfv1").unwrap();
+        let base = BaseVehicle {
+            text,
+            file,
+            table_cache: None,
+        };
+        let (samples, _) = super::super::run::samples(&ensemble).unwrap();
+        assert_eq!(samples.len(), 4);
+        let values: Vec<&[Value]> = samples.iter().map(|s| s.values.as_slice()).collect();
+        let alone: Vec<SampleOutputs> = values
+            .iter()
+            .map(|v| {
+                super::super::evaluate::evaluate(&ensemble, &base, v, &|sim| {
+                    Ok(Box::new(CpuBackend::new(sim, 1)) as Box<dyn Backend>)
+                })
+            })
+            .collect();
+        let factory = |sims: &[Simulation]| -> anyhow::Result<(usize, Box<dyn MemberBackend>)> {
+            let taken = sims.len().min(2);
+            let members = CpuMembers {
+                members: sims[..taken].to_vec(),
+                threads: 2,
+            };
+            Ok((taken, Box::new(members)))
+        };
+        let mut together: Vec<Option<SampleOutputs>> = vec![None; values.len()];
+        evaluate_in_lockstep::<()>(&ensemble, &base, &values, 3, &factory, &mut |k, out| {
+            assert!(together[k].replace(out).is_none(), "sample {k} twice");
+            Ok(())
+        })
+        .unwrap();
+        for (k, (a, b)) in alone.iter().zip(&together).enumerate() {
+            assert_eq!(Some(a), b.as_ref(), "sample {k}");
+            assert!(a.ok && a.runs >= 1, "sample {k}: {a:?}");
+        }
+        let bisected = alone.iter().filter(|o| o.v_n_mps.is_some() && o.runs >= 3);
+        assert!(
+            bisected.count() > 0,
+            "some sample bisects to v_n: {alone:?}"
+        );
+    }
+
+    /// A factory error, or a backend that fails the round, ends the searches it concerns
+    /// with a note naming the error; the samples keep their conicity and v_c.
+    #[test]
+    fn a_failing_backend_notes_every_search_it_ends() {
+        let ensemble = small_ensemble();
+        let (text, file) = crate::vehicle::Vehicle::source("hsfv1").unwrap();
+        let base = BaseVehicle {
+            text,
+            file,
+            table_cache: None,
+        };
+        let (samples, _) = super::super::run::samples(&ensemble).unwrap();
+        let values: Vec<&[Value]> = samples.iter().map(|s| s.values.as_slice()).collect();
+        struct Failing;
+        impl MemberBackend for Failing {
+            fn name(&self) -> String {
+                "failing".into()
+            }
+            fn run_members(
+                &self,
+                _: &[MemberCase],
+                _: &mut crate::ensemble::OnDone<'_>,
+            ) -> anyhow::Result<()> {
+                anyhow::bail!("device lost (test)")
+            }
+        }
+        let failing = |sims: &[Simulation]| -> anyhow::Result<(usize, Box<dyn MemberBackend>)> {
+            Ok((sims.len(), Box::new(Failing)))
+        };
+        let refusing = |_: &[Simulation]| -> anyhow::Result<(usize, Box<dyn MemberBackend>)> {
+            anyhow::bail!("no adapter (test)")
+        };
+        for (factory, message) in [
+            (&failing as &MembersFactory<'_>, "device lost (test)"),
+            (&refusing, "no adapter (test)"),
+        ] {
+            let mut outs = Vec::new();
+            evaluate_in_lockstep::<()>(&ensemble, &base, &values[..2], 8, factory, &mut |_, o| {
+                outs.push(o);
+                Ok(())
+            })
+            .unwrap();
+            for o in &outs {
+                let note = o.note.as_deref().unwrap_or("");
+                assert!(note.contains(&format!("v_n: {message}")), "{note}");
+                assert!(o.v_n_mps.is_none() && o.runs == 0, "{o:?}");
+                assert!(o.v_c_mps.is_some() || o.v_c_above_range, "{o:?}");
+                assert!(o.conicity[2].is_some());
+            }
+        }
+    }
+}
