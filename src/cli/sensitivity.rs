@@ -148,7 +148,8 @@ pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
     };
     let (outputs, path) = if choice == BackendChoice::Gpu {
         let gpu = GpuOptions::default();
-        let context = GpuContext::new(&gpu.adapter).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let context =
+            GpuContext::new(&gpu.adapter).map_err(|e| anyhow::anyhow!("{e}; use --backend cpu"))?;
         eprintln!(
             "sensitivity: samples in lockstep batches on {}",
             context.name()

@@ -8,7 +8,7 @@
 //! ([`VnSearch`]) a sample alone runs ([`super::evaluate::evaluate`]), so the outputs are
 //! those of the per-sample runs on the same backend.
 
-use super::evaluate::{prepare, BaseVehicle, Prepared, SampleOutputs};
+use super::evaluate::{prepare, BaseVehicle, Prepared, SampleOutputs, VnSearch};
 use super::spec::{Ensemble, Value};
 use crate::ensemble::{MemberBackend, MemberCase, Summary};
 use crate::simulate::Simulation;
@@ -24,8 +24,8 @@ pub const GROUP_SAMPLES: usize = 256;
 
 /// Evaluates the samples `values` (each one value per input) in groups of at most `group`,
 /// their runs in lockstep batches on the backends `members` makes; `done(k, outputs)` gets
-/// each sample (`k` its index in `values`) as its group ends, and an error from it ends the
-/// run.
+/// each sample (`k` its index in `values`) as soon as its search has ended, and an error
+/// from it ends the run.
 pub fn evaluate_in_lockstep<E>(
     ensemble: &Ensemble,
     base: &BaseVehicle,
@@ -35,80 +35,121 @@ pub fn evaluate_in_lockstep<E>(
     done: &mut dyn FnMut(usize, SampleOutputs) -> Result<(), E>,
 ) -> Result<(), E> {
     for (g, chunk) in values.chunks(group.max(1)).enumerate() {
-        let mut prepared: Vec<Prepared> = chunk
-            .par_iter()
-            .map(|v| prepare(ensemble, base, v))
-            .collect();
-        search_in_lockstep(&mut prepared, members);
-        for (k, p) in prepared.into_iter().enumerate() {
-            done(g * group.max(1) + k, p.finish())?;
-        }
+        let mut group = Group {
+            slots: chunk
+                .par_iter()
+                .map(|v| Some(prepare(ensemble, base, v)))
+                .collect(),
+            offset: g * group.max(1),
+            done: &mut *done,
+        };
+        group.report_ended()?;
+        group.search_in_lockstep(members)?;
     }
     Ok(())
 }
 
-/// Runs the searches of `prepared` to their ends, round by round.
-fn search_in_lockstep(prepared: &mut [Prepared], members: &MembersFactory<'_>) {
-    let searching: Vec<usize> = (0..prepared.len())
-        .filter(|&i| prepared[i].search.is_some() && prepared[i].simulation.is_some())
-        .collect();
-    let sims: Vec<Simulation> = searching
-        .iter()
-        .filter_map(|&i| prepared[i].simulation.take())
-        .collect();
-    let mut start = 0;
-    while start < sims.len() {
-        let (taken, backend) = match members(&sims[start..]) {
-            Ok((taken, backend)) => (taken.clamp(1, sims.len() - start), backend),
-            Err(e) => {
-                for &i in &searching[start..] {
-                    prepared[i].fail_search(format!("{e:#}"));
-                }
-                return;
-            }
-        };
-        let part = &searching[start..start + taken];
-        while run_round(prepared, part, backend.as_ref()) {}
-        start += taken;
-    }
+/// A group's samples, each taken out and reported once its search has ended.
+struct Group<'d, E> {
+    slots: Vec<Option<Prepared>>,
+    /// Index of the group's first sample.
+    offset: usize,
+    done: &'d mut dyn FnMut(usize, SampleOutputs) -> Result<(), E>,
 }
 
-/// One round: the pending case of every search among `part` (sample `part[m]` is member
-/// `m`) in one batch; false when none was pending.
-fn run_round(prepared: &mut [Prepared], part: &[usize], backend: &dyn MemberBackend) -> bool {
-    let (mut owners, mut cases) = (Vec::new(), Vec::new());
-    for (member, &i) in part.iter().enumerate() {
-        if let Some(case) = prepared[i].search.as_ref().and_then(|s| s.pending()) {
-            owners.push(i);
-            cases.push(MemberCase {
-                member,
-                case: case.clone(),
-            });
-        }
-    }
-    if cases.is_empty() {
-        return false;
-    }
-    let mut got: Vec<Option<Summary>> = vec![None; cases.len()];
-    let ran = backend.run_members(&cases, &mut |k, summary| {
-        if let Some(slot) = got.get_mut(k) {
-            *slot = Some(summary);
+impl<E> Group<'_, E> {
+    /// Reports every sample whose search waits for no run (or that has none).
+    fn report_ended(&mut self) -> Result<(), E> {
+        for (k, slot) in self.slots.iter_mut().enumerate() {
+            let ended = slot
+                .as_ref()
+                .is_some_and(|p| p.search.as_ref().and_then(VnSearch::pending).is_none());
+            if ended {
+                let p = slot.take().expect("an ended sample is in its slot");
+                (self.done)(self.offset + k, p.finish())?;
+            }
         }
         Ok(())
-    });
-    if let Err(e) = ran {
-        for &i in &owners {
-            prepared[i].fail_search(format!("{e:#}"));
-        }
-        return true;
     }
-    for (&i, summary) in owners.iter().zip(got) {
-        let summary = summary.unwrap_or_else(|| Summary::failed("the backend returned no summary"));
-        if let Some(search) = prepared[i].search.as_mut() {
-            search.record(summary);
+
+    /// Runs the searches to their ends, round by round, on as many backends as the
+    /// simulations need.
+    fn search_in_lockstep(&mut self, members: &MembersFactory<'_>) -> Result<(), E> {
+        let (mut searching, mut sims) = (Vec::new(), Vec::new());
+        for (i, slot) in self.slots.iter_mut().enumerate() {
+            if let Some(sim) = slot.as_mut().and_then(|p| p.simulation.take()) {
+                searching.push(i);
+                sims.push(sim);
+            }
+        }
+        let mut start = 0;
+        while start < sims.len() {
+            let (taken, backend) = match members(&sims[start..]) {
+                Ok((taken, backend)) => (taken.clamp(1, sims.len() - start), backend),
+                Err(e) => {
+                    for &i in &searching[start..] {
+                        self.fail(i, &e);
+                    }
+                    return self.report_ended();
+                }
+            };
+            let part = &searching[start..start + taken];
+            while self.run_round(part, backend.as_ref()) {
+                self.report_ended()?;
+            }
+            start += taken;
+        }
+        self.report_ended()
+    }
+
+    /// Ends sample `i`'s search with the error `e`.
+    fn fail(&mut self, i: usize, e: &anyhow::Error) {
+        if let Some(p) = self.slots[i].as_mut() {
+            p.fail_search(format!("{e:#}"));
         }
     }
-    true
+
+    /// One round: the pending case of every search among `part` (sample `part[m]` is
+    /// member `m`) in one batch; false when none was pending.
+    fn run_round(&mut self, part: &[usize], backend: &dyn MemberBackend) -> bool {
+        let (mut owners, mut cases) = (Vec::new(), Vec::new());
+        for (member, &i) in part.iter().enumerate() {
+            let pending = self.slots[i]
+                .as_ref()
+                .and_then(|p| p.search.as_ref()?.pending());
+            if let Some(case) = pending {
+                owners.push(i);
+                cases.push(MemberCase {
+                    member,
+                    case: case.clone(),
+                });
+            }
+        }
+        if cases.is_empty() {
+            return false;
+        }
+        let mut got: Vec<Option<Summary>> = vec![None; cases.len()];
+        let ran = backend.run_members(&cases, &mut |k, summary| {
+            if let Some(slot) = got.get_mut(k) {
+                *slot = Some(summary);
+            }
+            Ok(())
+        });
+        if let Err(e) = ran {
+            for &i in &owners {
+                self.fail(i, &e);
+            }
+            return true;
+        }
+        for (&i, summary) in owners.iter().zip(got) {
+            let summary =
+                summary.unwrap_or_else(|| Summary::failed("the backend returned no summary"));
+            if let Some(search) = self.slots[i].as_mut().and_then(|p| p.search.as_mut()) {
+                search.record(summary);
+            }
+        }
+        true
+    }
 }
 
 #[cfg(test)]
@@ -146,11 +187,8 @@ values = [1.433, 1.437]
         Ensemble::from_toml_str(text, "lockstep.toml").unwrap()
     }
 
-    /// The lockstep rounds on the CPU's member backend, in groups of 3 (so two groups, the
-    /// second of one sample) and with a factory that takes at most 2 members per backend,
-    /// give every sample exactly the outputs of its own per-sample search.
-    #[test]
-    fn lockstep_rounds_give_the_per_sample_outputs() {
+    /// The small ensemble, HSFV1 as its base (no table cache) and its samples.
+    fn fixture() -> (Ensemble, BaseVehicle, Vec<super::super::run::Sample>) {
         let ensemble = small_ensemble();
         let (text, file) = crate::vehicle::Vehicle::source("hsfv1").unwrap();
         let base = BaseVehicle {
@@ -159,6 +197,15 @@ values = [1.433, 1.437]
             table_cache: None,
         };
         let (samples, _) = super::super::run::samples(&ensemble).unwrap();
+        (ensemble, base, samples)
+    }
+
+    /// The lockstep rounds on the CPU's member backend, in groups of 3 (so two groups, the
+    /// second of one sample) and with a factory that takes at most 2 members per backend,
+    /// give every sample exactly the outputs of its own per-sample search.
+    #[test]
+    fn lockstep_rounds_give_the_per_sample_outputs() {
+        let (ensemble, base, samples) = fixture();
         assert_eq!(samples.len(), 4);
         let values: Vec<&[Value]> = samples.iter().map(|s| s.values.as_slice()).collect();
         let alone: Vec<SampleOutputs> = values
@@ -198,14 +245,7 @@ values = [1.433, 1.437]
     /// with a note naming the error; the samples keep their conicity and v_c.
     #[test]
     fn a_failing_backend_notes_every_search_it_ends() {
-        let ensemble = small_ensemble();
-        let (text, file) = crate::vehicle::Vehicle::source("hsfv1").unwrap();
-        let base = BaseVehicle {
-            text,
-            file,
-            table_cache: None,
-        };
-        let (samples, _) = super::super::run::samples(&ensemble).unwrap();
+        let (ensemble, base, samples) = fixture();
         let values: Vec<&[Value]> = samples.iter().map(|s| s.values.as_slice()).collect();
         struct Failing;
         impl MemberBackend for Failing {
