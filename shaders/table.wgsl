@@ -14,7 +14,7 @@
 
 @group(0) @binding(0) var<storage, read> table_data: array<f32>;
 @group(0) @binding(1) var<storage, read> table_infos: array<TableInfo>;
-// The table of the invocation's case (`use_case_tables`).
+// The table of the invocation's case (`use_case_model` in model.wgsl sets it).
 var<private> table_info: TableInfo;
 
 struct WheelEntry {

@@ -141,6 +141,7 @@ pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
     }
     let options = RunOptions {
         threads: args.threads,
+        backend: (choice == BackendChoice::Gpu).then(|| "gpu f32".to_string()),
         resume: args.resume,
         shard,
         output: args.output.clone(),

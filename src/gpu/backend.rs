@@ -158,9 +158,13 @@ impl GpuBackend {
                 (&sim.layout_f32, info)
             })
             .collect();
-        let layout = GpuLayout::upload(&context, &infos)?;
         let tables: Vec<_> = simulations.iter().map(|s| &s.table_f32).collect();
-        let table = GpuTable::upload(&context, &tables)?;
+        let (layout, table) = context.capture("uploading the layouts and tables", || {
+            Ok((
+                GpuLayout::upload(&context, &infos)?,
+                GpuTable::upload(&context, &tables)?,
+            ))
+        })?;
         let pipeline = RunPipeline::new(&context, &shaders::batch_module(layout.capacity))?;
         Ok(GpuBackend {
             context,

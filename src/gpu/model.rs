@@ -173,7 +173,8 @@ pub fn loop_iterations_per_step(layout: &Layout<f32>) -> u64 {
 
 /// The layouts of a batch on the device (bindings 10-14 of the batch and probe modules):
 /// each layout's bodies, elements, points and wheelset slots one run of each array, its
-/// header (with those runs' starts) entry `k` of `info` for the cases with `layout = k`.
+/// header (with those runs' starts) entry `k` of `info` for the cases with
+/// `layout_index = k`.
 #[derive(Debug)]
 pub struct GpuLayout {
     pub info: wgpu::Buffer,

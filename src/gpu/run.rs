@@ -42,7 +42,8 @@ pub struct GpuCase => CaseParams {
     pub layout_index: u32,
     pub table_index: u32,
     /// Where the case's state vector starts in the chunk's state buffer, and its frame
-    /// turns in the chunk's turns ([`RunPipeline::run_chunk`] sets both).
+    /// turns in the chunk's turns (the backend sets both as it lays the chunk out; they
+    /// increase from case to case).
     pub state_base: u32,
     pub turn_base: u32,
 }
@@ -189,7 +190,7 @@ struct ChunkBuffers {
 #[derive(Debug, Clone)]
 pub struct ChunkResult {
     pub states: Vec<GpuState>,
-    /// Each case's final state vector (`n_state` long).
+    /// Each case's final state vector (its layout's `n_state` long).
     pub x: Vec<Vec<f32>>,
     pub trackers: Vec<GpuTracker>,
     pub series: Vec<GpuSeriesSample>,
@@ -227,6 +228,18 @@ impl RunPipeline {
     ) -> Result<ChunkResult, GpuError> {
         let cases = chunk.cases;
         let count = cases.len() as u32;
+        let ends = cases.iter().skip(1).map(|c| c.state_base);
+        let laid_out = cases
+            .iter()
+            .zip(ends.chain([chunk.x.len() as u32]))
+            .all(|(c, end)| c.state_base <= end);
+        if !laid_out || cases.first().is_some_and(|c| c.state_base != 0) {
+            return Err(GpuError::Run {
+                what: "laying out the chunk".into(),
+                reason: "the cases' state_base do not increase from 0 within the state buffer"
+                    .into(),
+            });
+        }
         let (gx, gy, row_stride) = grid(count, ctx.limits.max_compute_workgroups_per_dimension);
         let trackers: Vec<GpuTracker> = cases
             .iter()

@@ -56,8 +56,8 @@ pub struct GpuTable {
 }
 
 impl GpuTable {
-    /// Uploads `tables` (table `k` is the cases' `table = k`); an error when they do not fit
-    /// one storage binding of the device.
+    /// Uploads `tables` (table `k` is the cases' `table_index = k`); an error when they do
+    /// not fit one storage binding of the device.
     pub fn upload(ctx: &GpuContext, tables: &[&ModelTable<f32>]) -> Result<GpuTable, GpuError> {
         let limit = ctx
             .limits

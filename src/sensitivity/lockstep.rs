@@ -87,10 +87,12 @@ impl<E> Group<'_, E> {
             let (taken, backend) = match members(&sims[start..]) {
                 Ok((taken, backend)) => (taken.clamp(1, sims.len() - start), backend),
                 Err(e) => {
-                    for &i in &searching[start..] {
-                        self.fail(i, &e);
-                    }
-                    return self.report_ended();
+                    // Its first simulation may be the one that cannot be held: that search
+                    // ends, and the rest are tried again.
+                    self.fail(searching[start], &e);
+                    self.report_ended()?;
+                    start += 1;
+                    continue;
                 }
             };
             let part = &searching[start..start + taken];
@@ -142,8 +144,10 @@ impl<E> Group<'_, E> {
             return true;
         }
         for (&i, summary) in owners.iter().zip(got) {
-            let summary =
-                summary.unwrap_or_else(|| Summary::failed("the backend returned no summary"));
+            let Some(summary) = summary else {
+                self.fail(i, &anyhow::anyhow!("the backend returned no summary"));
+                continue;
+            };
             if let Some(search) = self.slots[i].as_mut().and_then(|p| p.search.as_mut()) {
                 search.record(summary);
             }
@@ -242,7 +246,8 @@ values = [1.433, 1.437]
     }
 
     /// A factory error, or a backend that fails the round, ends the searches it concerns
-    /// with a note naming the error; the samples keep their conicity and v_c.
+    /// with a note naming the error; the samples keep their conicity and v_c. A factory
+    /// error ends the first search it was asked to hold, and the others are tried again.
     #[test]
     fn a_failing_backend_notes_every_search_it_ends() {
         let (ensemble, base, samples) = fixture();
@@ -284,5 +289,30 @@ values = [1.433, 1.437]
                 assert!(o.conicity[2].is_some());
             }
         }
+        // A factory that cannot hold the first of several simulations fails that search only.
+        let picky = |sims: &[Simulation]| -> anyhow::Result<(usize, Box<dyn MemberBackend>)> {
+            if sims.len() > 1 {
+                anyhow::bail!("too big (test)")
+            }
+            let members = CpuMembers {
+                members: sims.to_vec(),
+                threads: 1,
+            };
+            Ok((1, Box::new(members)))
+        };
+        let mut outs = [None, None];
+        evaluate_in_lockstep::<()>(&ensemble, &base, &values[..2], 8, &picky, &mut |k, o| {
+            outs[k] = Some(o);
+            Ok(())
+        })
+        .unwrap();
+        let (first, second) = (outs[0].as_ref().unwrap(), outs[1].as_ref().unwrap());
+        assert!(first
+            .note
+            .as_deref()
+            .unwrap_or("")
+            .contains("v_n: too big (test)"));
+        assert!(first.runs == 0 && second.runs >= 1, "{first:?}\n{second:?}");
+        assert!(!second.note.as_deref().unwrap_or("").contains("too big"));
     }
 }

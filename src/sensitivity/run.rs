@@ -103,6 +103,9 @@ pub fn samples(ensemble: &Ensemble) -> Result<(Vec<Sample>, Option<SaltelliShape
 pub struct RunOptions {
     /// CPU threads (0: one per core).
     pub threads: usize,
+    /// What runs the samples where it is not the CPU in f64 (`gpu f32`): part of the
+    /// fingerprint, so `--resume` never mixes rows of both.
+    pub backend: Option<String>,
     pub resume: bool,
     pub shard: Shard,
     pub output: PathBuf,
@@ -274,9 +277,10 @@ fn read_done(
 }
 
 /// What a results file was written for: the ensemble as run (inputs, design, search,
-/// profiles, radius) and the base vehicle's text, with the crate's version, hashed; kept in
+/// profiles, radius), the base vehicle's text and the backend where it is not the CPU in
+/// f64, with the crate's version, hashed; kept in
 /// `<file>.ensemble` beside each results file and compared on resume.
-pub fn fingerprint(ensemble: &Ensemble, base: &BaseVehicle) -> String {
+pub fn fingerprint(ensemble: &Ensemble, base: &BaseVehicle, backend: Option<&str>) -> String {
     let mut digest = crate::digest::TextDigest::new();
     write!(
         digest,
@@ -286,6 +290,9 @@ pub fn fingerprint(ensemble: &Ensemble, base: &BaseVehicle) -> String {
         base.text
     )
     .expect("a digest takes any text");
+    if let Some(backend) = backend {
+        write!(digest, "\nbackend {backend}").expect("a digest takes any text");
+    }
     format!(
         "railstab {} ensemble {}\n",
         env!("CARGO_PKG_VERSION"),
@@ -342,7 +349,7 @@ pub fn run(
     std::fs::create_dir_all(&options.output).map_err(|e| InputError::io(&options.output, e))?;
     let path = options.output.join(options.shard.file_name("samples.csv"));
     let header = header(ensemble);
-    let stamp = fingerprint(ensemble, base);
+    let stamp = fingerprint(ensemble, base, options.backend.as_deref());
     let owned: Vec<&Sample> = samples
         .iter()
         .filter(|s| options.shard.contains(s.index))
