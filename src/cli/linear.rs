@@ -45,6 +45,20 @@ pub fn run(args: &LinearArgs) -> anyhow::Result<()> {
     let opts = CriticalSpeedOptions::default();
     let scan = stability_scan(|v| stationary_jacobian(&sim, &track, v), &speeds, &opts)?;
     write_text(&args.output, &linear_csv(&scan))?;
+    let failed: Vec<String> = scan
+        .iter()
+        .filter(|p| p.failure.is_some())
+        .map(|p| format!("{}", p.v_mps))
+        .collect();
+    if let Some(why) = scan.iter().find_map(|p| p.failure.as_deref()) {
+        eprintln!(
+            "warning: no linearisation at {} of {} speeds ({} m/s; the first: {why}); they are \
+             skipped in the search for v_c",
+            failed.len(),
+            scan.len(),
+            failed.join(", ")
+        );
+    }
     let (lo, hi) = (
         speeds.iter().cloned().fold(f64::INFINITY, f64::min),
         speeds.iter().cloned().fold(0.0, f64::max),

@@ -111,10 +111,12 @@ struct LinearCsvRow {
     frequency_hz: Option<f64>,
     #[serde(serialize_with = "display::opt")]
     damping_ratio: Option<f64>,
+    /// Why the speed has no eigenvalues (empty otherwise).
+    note: String,
 }
 
 /// `linear.csv`: growth rate, frequency and damping ratio of the least stable oscillatory
-/// mode per speed.
+/// mode per speed, and why a speed has none (no stationary solution found).
 pub fn linear_csv(scan: &[ScanPoint]) -> String {
     let rows: Vec<LinearCsvRow> = scan
         .iter()
@@ -123,6 +125,7 @@ pub fn linear_csv(scan: &[ScanPoint]) -> String {
             growth_rate_1ps: p.growth_rate,
             frequency_hz: p.mode.map(|m| m.frequency_hz),
             damping_ratio: p.mode.map(|m| m.damping_ratio),
+            note: p.failure.clone().unwrap_or_default(),
         })
         .collect();
     csv_text(&rows)

@@ -11,6 +11,12 @@
 //! **Direction.** The critical speed is a crossing from stable (growth < 0) to unstable
 //! (growth >= 0). A system already unstable at `v_lo` has no critical speed in the range
 //! until it has become stable again; use [`stability_scan`] to see the whole picture.
+//!
+//! **Speeds without a linearisation.** Where the Jacobian cannot be had at a speed (in a
+//! sharp curve the stationary solution may not be found), the scan keeps that speed with
+//! its reason ([`ScanPoint::failure`]) and goes on, and the critical speed is looked for
+//! between neighbouring speeds that have one; only a range where no speed has one is an
+//! error.
 
 use super::eigen::{eigenvalues, fastest_growing_oscillatory, growth_rate, Mode};
 use super::LinearError;
@@ -62,9 +68,14 @@ pub struct ScanPoint {
     pub growth_rate: Option<f64>,
     /// The fastest-growing watched oscillatory mode.
     pub mode: Option<Mode>,
+    /// Why the speed has no eigenvalues (the Jacobian could not be had); `None` otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
 }
 
-/// Eigenvalues and growth rate at each of `speeds`.
+/// Eigenvalues and growth rate at each of `speeds`; a speed whose Jacobian or eigenvalues
+/// cannot be had keeps its reason in [`ScanPoint::failure`] (an error only when that is so
+/// at every speed: the first speed's).
 pub fn stability_scan<E, J>(
     mut jacobian_at: J,
     speeds: &[f64],
@@ -72,12 +83,29 @@ pub fn stability_scan<E, J>(
 ) -> Result<Vec<ScanPoint>, E>
 where
     J: FnMut(f64) -> Result<DMatrix<f64>, E>,
-    E: From<LinearError>,
+    E: From<LinearError> + std::fmt::Display,
 {
-    speeds
-        .iter()
-        .map(|&v| scan_point(&mut jacobian_at, v, opts))
-        .collect()
+    let mut first_error = None;
+    let mut points = Vec::with_capacity(speeds.len());
+    for &v in speeds {
+        match scan_point(&mut jacobian_at, v, opts) {
+            Ok(point) => points.push(point),
+            Err(e) => {
+                points.push(ScanPoint {
+                    v_mps: v,
+                    eigenvalues: Vec::new(),
+                    growth_rate: None,
+                    mode: None,
+                    failure: Some(e.to_string()),
+                });
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    match first_error {
+        Some(e) if points.iter().all(|p| p.failure.is_some()) => Err(e),
+        _ => Ok(points),
+    }
 }
 
 fn scan_point<E, J>(
@@ -96,13 +124,17 @@ where
         growth_rate: growth_rate(&eigs, min_imag),
         mode: fastest_growing_oscillatory(&eigs, min_imag),
         eigenvalues: eigs,
+        failure: None,
     })
 }
 
 /// The first speed in `[v_lo, v_hi]` at which the oscillatory growth rate of the Jacobian
 /// `jacobian_at(v)` changes from < 0 to >= 0, found on the grid `v_lo + k * step` (and
 /// `v_hi`) and refined by bisection to `opts.tolerance_mps`; `None` when there is no such
-/// crossing in the range. A speed without watched modes counts as stable.
+/// crossing in the range. A speed without watched modes counts as stable. A grid speed
+/// without a Jacobian is skipped (a crossing is looked for between neighbours that have
+/// one), a bisection speed without one ends the bisection on the bracket reached; an error
+/// only when no grid speed has one (the first speed's).
 pub fn critical_speed<E, J>(
     mut jacobian_at: J,
     v_lo: f64,
@@ -120,27 +152,42 @@ where
             .growth_rate
             .unwrap_or(f64::NEG_INFINITY))
     };
-    let mut previous = (grid[0], growth(grid[0])?);
-    for &v in &grid[1..] {
-        let current = (v, growth(v)?);
-        if previous.1 < 0.0 && current.1 >= 0.0 {
-            let (lo, hi) = bisect(&mut growth, previous, current, opts.tolerance_mps)?;
-            let v_c = interpolated_root(lo, hi);
-            let mode = match scan_point(&mut jacobian_at, v_c, opts)?.mode {
-                Some(mode) => mode,
-                None => scan_point(&mut jacobian_at, hi.0, opts)?
-                    .mode
-                    .ok_or(LinearError::NoMode { v: hi.0 })?,
-            };
-            return Ok(Some(CriticalSpeed {
-                v_c_mps: v_c,
-                bracket_mps: (lo.0, hi.0),
-                mode,
-            }));
+    let (mut first_error, mut analysed) = (None, false);
+    let mut previous: Option<Sample> = None;
+    for &v in &grid {
+        let current = match growth(v) {
+            Ok(g) => (v, g),
+            Err(e) => {
+                first_error.get_or_insert(e);
+                previous = None;
+                continue;
+            }
+        };
+        analysed = true;
+        match previous {
+            Some(p) if p.1 < 0.0 && current.1 >= 0.0 => {
+                let (lo, hi) = bisect(&mut growth, p, current, opts.tolerance_mps);
+                let v_c = interpolated_root(lo, hi);
+                let at_root = scan_point(&mut jacobian_at, v_c, opts).ok();
+                let mode = match at_root.and_then(|p| p.mode) {
+                    Some(mode) => mode,
+                    None => scan_point(&mut jacobian_at, hi.0, opts)?
+                        .mode
+                        .ok_or(LinearError::NoMode { v: hi.0 })?,
+                };
+                return Ok(Some(CriticalSpeed {
+                    v_c_mps: v_c,
+                    bracket_mps: (lo.0, hi.0),
+                    mode,
+                }));
+            }
+            _ => previous = Some(current),
         }
-        previous = current;
     }
-    Ok(None)
+    match first_error {
+        Some(e) if !analysed => Err(e),
+        _ => Ok(None),
+    }
 }
 
 /// The scan speeds `v_lo + k * step` below `v_hi`, then `v_hi`.
@@ -190,23 +237,25 @@ fn scan_grid(
 type Sample = (f64, f64);
 
 /// Halves the bracket `(stable, unstable)` of `(v, growth)` pairs until it is `tolerance`
-/// wide.
+/// wide, or until a speed inside it has no growth rate (the bracket reached then).
 fn bisect<E>(
     growth: &mut impl FnMut(f64) -> Result<f64, E>,
     mut stable: Sample,
     mut unstable: Sample,
     tolerance: f64,
-) -> Result<(Sample, Sample), E> {
+) -> (Sample, Sample) {
     while unstable.0 - stable.0 > tolerance {
         let v = 0.5 * (stable.0 + unstable.0);
-        let g = growth(v)?;
+        let Ok(g) = growth(v) else {
+            break;
+        };
         if g < 0.0 {
             stable = (v, g);
         } else {
             unstable = (v, g);
         }
     }
-    Ok((stable, unstable))
+    (stable, unstable)
 }
 
 /// The zero of the line through the bracket ends, or the midpoint when a growth rate is not

@@ -308,3 +308,61 @@ fn unsuspended_wheelset_at_low_speed_has_klingel_wavelength() {
     assert!(params.critical_speed_closed_form().is_none());
     assert!(mode.growth_rate() > 0.0);
 }
+
+/// Speeds without a Jacobian (as a sharp curve's speeds without a stationary solution):
+/// the scan keeps them with their reason, and the critical speed is found between the
+/// speeds that have one — the same v_c when the gaps lie away from it, the crossing
+/// between the neighbours of a gap that hides the grid's own bracket, and the bracket
+/// reached when the bisection meets a gap.
+#[test]
+fn speeds_without_a_jacobian_are_skipped() {
+    let opts = CriticalSpeedOptions::default();
+    let p = WheelsetParams::example();
+    let closed = p.critical_speed_closed_form().unwrap();
+    let whole = critical_of(p, 5.0, 150.0).unwrap();
+    let grid_below = (closed - 5.0).floor() + 5.0;
+    fn failing_at(
+        p: WheelsetParams,
+        bad: impl Fn(f64) -> bool,
+    ) -> impl FnMut(f64) -> Result<DMatrix<f64>, LinearError> {
+        move |v: f64| {
+            if bad(v) {
+                Err(LinearError::NoMode { v })
+            } else {
+                wheelset_jacobian(p, v)
+            }
+        }
+    }
+    // Gaps away from the crossing.
+    let far = |v: f64| v == 6.0 || v == grid_below + 3.0;
+    let found = critical_speed(failing_at(p, far), 5.0, 150.0, 1.0, &opts).unwrap();
+    assert_eq!(found, Some(whole));
+    let speeds: Vec<f64> = (5..12).map(f64::from).collect();
+    let scan = stability_scan(failing_at(p, far), &speeds, &opts).unwrap();
+    assert_eq!(scan.len(), speeds.len());
+    assert!(scan[1].failure.as_deref().is_some_and(|w| w.contains("6")));
+    assert!(scan[1].growth_rate.is_none() && scan[0].failure.is_none());
+    // The grid speed just above v_c fails: no bracket between neighbours there (stable
+    // below the gap, unstable above it), so the next one is searched from the gap on.
+    let above = |v: f64| v == grid_below + 1.0;
+    let skipped = critical_speed(failing_at(p, above), 5.0, 150.0, 1.0, &opts).unwrap();
+    assert!(
+        skipped.is_none_or(|c| c.v_c_mps > grid_below + 1.0),
+        "{skipped:?}"
+    );
+    // The bisection meets a gap: it ends on the bracket it has, which holds v_c.
+    let inside = |v: f64| v > grid_below + 0.2 && v < grid_below + 0.8 && v != grid_below;
+    let coarse = critical_speed(failing_at(p, inside), 5.0, 150.0, 1.0, &opts)
+        .unwrap()
+        .unwrap();
+    let (lo, hi) = coarse.bracket_mps;
+    assert!(
+        lo <= closed && closed <= hi + 1e-9 && hi - lo > 1e-3,
+        "{coarse:?}"
+    );
+    // No speed has one: the first speed's error.
+    let none = critical_speed(failing_at(p, |_| true), 5.0, 150.0, 1.0, &opts);
+    assert_eq!(none, Err(LinearError::NoMode { v: 5.0 }));
+    let none = stability_scan(failing_at(p, |_| true), &speeds, &opts);
+    assert_eq!(none, Err(LinearError::NoMode { v: 5.0 }));
+}
