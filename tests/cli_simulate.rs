@@ -117,10 +117,43 @@ fn linear_writes_its_table_and_prints_a_critical_speed() {
     let text = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(
         text.lines().next().unwrap(),
-        "v_mps,growth_rate_1ps,frequency_hz,damping_ratio"
+        "v_mps,growth_rate_1ps,frequency_hz,damping_ratio,note"
     );
     // One row per speed; the growth rates themselves: tests/analyses.rs.
     assert_eq!(text.lines().count(), 6, "{text}");
+}
+
+/// In a 600 m curve no stationary solution is found at 47 m/s (the wheelset at the flange
+/// root): the scan keeps that speed's row with the reason and no values, warns, and the
+/// others are analysed.
+#[test]
+fn linear_keeps_speeds_without_a_stationary_solution() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("linear.csv");
+    let out = ok(&[
+        "linear",
+        "--radius",
+        "600",
+        "--v",
+        "46:48:1",
+        "-o",
+        csv.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("no linearisation at 1 of 3 speeds (47 m/s"),
+        "{stderr}"
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 3, "{text}");
+    assert!(
+        rows[1].starts_with("47,,,,") && rows[1].contains("did not converge"),
+        "{text}"
+    );
+    for row in [rows[0], rows[2]] {
+        assert!(!row.contains(",,") && row.ends_with(','), "{row}");
+    }
 }
 
 #[test]
