@@ -18,7 +18,7 @@
 use super::context::{AdapterSelector, GpuContext, GpuError};
 use super::model::{self, GpuLayout, GpuLayoutInfo, GpuTurn};
 use super::peaks::GpuTracker;
-use super::run::{ChunkCases, GpuCase, GpuSeriesSample, GpuState, RunPipeline, WORKGROUP_SIZE};
+use super::run::{ChunkCases, GpuCase, GpuSeriesSample, GpuState, RunPipeline};
 use super::shaders;
 use super::table::GpuTable;
 use crate::classify::{classify_run, Tolerances, DEFAULT_MIN_SWING_M};
@@ -224,7 +224,7 @@ impl GpuBackend {
             / record;
         let by_grid = limits.max_compute_workgroups_per_dimension as u64
             * limits.max_compute_workgroups_per_dimension as u64
-            * WORKGROUP_SIZE as u64;
+            * self.context.workgroup_size() as u64;
         (self.options.max_chunk_cases as u64)
             .min(by_binding)
             .min(by_grid)

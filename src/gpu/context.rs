@@ -180,6 +180,16 @@ impl GpuContext {
         })
     }
 
+    /// Invocations per workgroup of the kernels on this device: 64, or 8 on a software
+    /// adapter ([`SOFTWARE_WORKGROUP_SIZE`](super::run::SOFTWARE_WORKGROUP_SIZE)).
+    pub fn workgroup_size(&self) -> u32 {
+        if self.adapter.info.device_type == wgpu::DeviceType::Cpu {
+            super::run::SOFTWARE_WORKGROUP_SIZE
+        } else {
+            super::run::WORKGROUP_SIZE
+        }
+    }
+
     /// `gpu (NAME, BACKEND)` for messages.
     pub fn name(&self) -> String {
         format!(

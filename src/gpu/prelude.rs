@@ -81,7 +81,6 @@ pub fn constants() -> Vec<WgslConst> {
         f("PERIODIC_SPREAD_REL", tolerances.periodic_spread_rel as f32),
         u("MAX_PERIOD_PEAKS", tolerances.max_period_peaks as usize),
         // Batch driver (src/gpu/run.rs, src/gpu/peaks.rs, src/simulate/mod.rs).
-        u("WORKGROUP_SIZE", WORKGROUP_SIZE as usize),
         u("STATUS_RUNNING", STATUS_RUNNING as usize),
         u("STATUS_FINISHED", STATUS_FINISHED as usize),
         u("STATUS_STOPPED", STATUS_STOPPED as usize),
@@ -148,6 +147,10 @@ pub fn prelude(capacity: usize) -> String {
         out.push_str(&c.line());
         out.push('\n');
     }
+    // Overridden per device when a pipeline is made (`GpuContext::workgroup_size`).
+    out.push_str(&format!(
+        "override WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;\n"
+    ));
     // The count as a literal, as in the generated structs: naga takes `array<f32, N>` and
     // `array<f32, 48>` for different types.
     out.push_str(&format!("alias State = array<f32, {capacity}>;\n"));

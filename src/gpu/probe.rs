@@ -81,7 +81,11 @@ fn run_probe(
             layout: &pipeline.get_bind_group_layout(0),
             entries: &entries,
         });
-        let (gx, gy, _) = grid(invocations, ctx.limits.max_compute_workgroups_per_dimension);
+        let (gx, gy, _) = grid(
+            invocations,
+            ctx.limits.max_compute_workgroups_per_dimension,
+            ctx.workgroup_size(),
+        );
         if gy > 1 {
             return Err(GpuError::Run {
                 what: entry.to_string(),

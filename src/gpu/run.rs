@@ -107,8 +107,13 @@ pub struct GpuControl => Control {
 }
 const _: () = assert!(std::mem::size_of::<GpuControl>() == 16);
 
-/// Invocations per workgroup (`@workgroup_size` of every entry point).
+/// Invocations per workgroup (`@workgroup_size` of every entry point, the WGSL override
+/// `WORKGROUP_SIZE`) on a hardware adapter.
 pub const WORKGROUP_SIZE: u32 = 64;
+
+/// Invocations per workgroup on a software adapter (llvmpipe): one workgroup runs on one
+/// CPU thread in 8-lane vectors, so 8 lets a batch of fewer than 64 cases use every core.
+pub const SOFTWARE_WORKGROUP_SIZE: u32 = 8;
 
 /// The compiled batch module and its `run_cases` pipeline.
 #[derive(Debug)]
@@ -144,7 +149,10 @@ pub fn compute_pipeline(
                 layout: None,
                 module: &module,
                 entry_point: Some(entry),
-                compilation_options: Default::default(),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &[("WORKGROUP_SIZE", ctx.workgroup_size() as f64)],
+                    ..Default::default()
+                },
                 cache: None,
             }))
     })
@@ -152,11 +160,11 @@ pub fn compute_pipeline(
 
 /// Workgroup grid `(x, y)` for `count` invocations within the device's per-dimension
 /// limit, and the row stride (invocations per grid row) the shader uses to index cases.
-pub fn grid(count: u32, max_per_dimension: u32) -> (u32, u32, u32) {
-    let groups = count.div_ceil(WORKGROUP_SIZE).max(1);
+pub fn grid(count: u32, max_per_dimension: u32, workgroup_size: u32) -> (u32, u32, u32) {
+    let groups = count.div_ceil(workgroup_size).max(1);
     let x = groups.min(max_per_dimension.max(1));
     let y = groups.div_ceil(x);
-    (x, y, x * WORKGROUP_SIZE)
+    (x, y, x * workgroup_size)
 }
 
 /// One chunk's cases as the kernel takes them: parameters and run states, their state
@@ -240,7 +248,11 @@ impl RunPipeline {
                     .into(),
             });
         }
-        let (gx, gy, row_stride) = grid(count, ctx.limits.max_compute_workgroups_per_dimension);
+        let (gx, gy, row_stride) = grid(
+            count,
+            ctx.limits.max_compute_workgroups_per_dimension,
+            ctx.workgroup_size(),
+        );
         let trackers: Vec<GpuTracker> = cases
             .iter()
             .map(|c| GpuTracker::empty(c.tail_start))
