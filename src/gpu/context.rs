@@ -132,6 +132,14 @@ pub fn select(adapters: &[AdapterSummary], selector: &AdapterSelector) -> Result
     found.ok_or_else(|| GpuError::NoMatch(selector.to_string()))
 }
 
+/// Invocations per workgroup (`@workgroup_size` of every entry point, the WGSL override
+/// `WORKGROUP_SIZE`) on a hardware adapter.
+pub const WORKGROUP_SIZE: u32 = 64;
+
+/// Invocations per workgroup on a software adapter (llvmpipe): one workgroup runs on one
+/// CPU thread in 8-lane vectors, so 8 lets a batch of fewer than 64 cases use every core.
+pub const SOFTWARE_WORKGROUP_SIZE: u32 = 8;
+
 /// The device everything runs on (a clone shares the device and its queue).
 #[derive(Clone)]
 pub struct GpuContext {
@@ -180,13 +188,13 @@ impl GpuContext {
         })
     }
 
-    /// Invocations per workgroup of the kernels on this device: 64, or 8 on a software
-    /// adapter ([`SOFTWARE_WORKGROUP_SIZE`](super::run::SOFTWARE_WORKGROUP_SIZE)).
+    /// Invocations per workgroup of the kernels on this device: [`WORKGROUP_SIZE`], or
+    /// [`SOFTWARE_WORKGROUP_SIZE`] on a software adapter.
     pub fn workgroup_size(&self) -> u32 {
         if self.adapter.info.device_type == wgpu::DeviceType::Cpu {
-            super::run::SOFTWARE_WORKGROUP_SIZE
+            SOFTWARE_WORKGROUP_SIZE
         } else {
-            super::run::WORKGROUP_SIZE
+            WORKGROUP_SIZE
         }
     }
 

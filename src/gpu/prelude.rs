@@ -12,6 +12,7 @@
 //! that depends on the layout; the layout itself is data, see [`super::model`]).
 //! Constants: [`constants`].
 
+use super::context::WORKGROUP_SIZE;
 use super::model::{GpuLayoutInfo, GpuTurn};
 use super::peaks::{
     GpuSettle, GpuSettleCriterion, GpuTracker, REASON_FLANGE_CLIMB, REASON_NONE, REASON_NON_FINITE,
@@ -19,7 +20,7 @@ use super::peaks::{
 };
 use super::run::{
     GpuCase, GpuControl, GpuSeriesSample, GpuState, STATUS_FINISHED, STATUS_RUNNING,
-    STATUS_SETTLED, STATUS_STOPPED, WORKGROUP_SIZE,
+    STATUS_SETTLED, STATUS_STOPPED,
 };
 use super::table::GpuTableInfo;
 use crate::classify::settle::{

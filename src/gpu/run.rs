@@ -107,14 +107,6 @@ pub struct GpuControl => Control {
 }
 const _: () = assert!(std::mem::size_of::<GpuControl>() == 16);
 
-/// Invocations per workgroup (`@workgroup_size` of every entry point, the WGSL override
-/// `WORKGROUP_SIZE`) on a hardware adapter.
-pub const WORKGROUP_SIZE: u32 = 64;
-
-/// Invocations per workgroup on a software adapter (llvmpipe): one workgroup runs on one
-/// CPU thread in 8-lane vectors, so 8 lets a batch of fewer than 64 cases use every core.
-pub const SOFTWARE_WORKGROUP_SIZE: u32 = 8;
-
 /// The compiled batch module and its `run_cases` pipeline.
 #[derive(Debug)]
 pub struct RunPipeline {
