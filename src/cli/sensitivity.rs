@@ -147,7 +147,8 @@ pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
         output: args.output.clone(),
         progress: true,
     };
-    let (outputs, path) = if choice == BackendChoice::Gpu {
+    let (members, one_thread);
+    let runner = if choice == BackendChoice::Gpu {
         let gpu = GpuOptions::default();
         let context =
             GpuContext::new(&gpu.adapter).map_err(|e| anyhow::anyhow!("{e}; use --backend cpu"))?;
@@ -155,32 +156,20 @@ pub fn run_sensitivity(args: &SensitivityArgs) -> anyhow::Result<()> {
             "sensitivity: samples in lockstep batches on {}",
             context.name()
         );
-        let members =
-            move |sims: &[Simulation]| -> anyhow::Result<(usize, Box<dyn MemberBackend>)> {
-                let taken = GpuBackend::members_that_fit(&context, sims);
-                let members = sims[..taken].to_vec();
-                let backend = GpuBackend::with_members(context.clone(), members, gpu.clone())?;
-                Ok((taken, Box::new(backend)))
-            };
-        run(
-            &ensemble,
-            &base,
-            &design,
-            Runner::Lockstep(&members),
-            &options,
-        )?
+        members = move |sims: &[Simulation]| -> anyhow::Result<(usize, Box<dyn MemberBackend>)> {
+            let taken = GpuBackend::members_that_fit(&context, sims);
+            let members = sims[..taken].to_vec();
+            let backend = GpuBackend::with_members(context.clone(), members, gpu.clone())?;
+            Ok((taken, Box::new(backend)))
+        };
+        Runner::Lockstep(&members)
     } else {
-        let one_thread = |sim: Simulation| -> anyhow::Result<Box<dyn Backend>> {
+        one_thread = |sim: Simulation| -> anyhow::Result<Box<dyn Backend>> {
             Ok(Box::new(CpuBackend::new(sim, 1)))
         };
-        run(
-            &ensemble,
-            &base,
-            &design,
-            Runner::PerSample(&one_thread),
-            &options,
-        )?
+        Runner::PerSample(&one_thread)
     };
+    let (outputs, path) = run(&ensemble, &base, &design, runner, &options)?;
     eprintln!("wrote {}", path.display());
     if shard != Shard::all() {
         eprintln!("sharded run: join the shards with the same command, unsharded, with --resume");

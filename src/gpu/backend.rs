@@ -180,21 +180,13 @@ impl GpuBackend {
     /// How many of `simulations`, from the first on, fit one backend together on `context`
     /// (their tables in one storage binding); at least one.
     pub fn members_that_fit(context: &GpuContext, simulations: &[Simulation]) -> usize {
-        let limit = context
-            .limits
-            .max_storage_buffer_binding_size
-            .min(context.limits.max_buffer_size);
+        let limit = context.binding_limit();
         let mut bytes = 0u64;
         let fit = simulations.iter().take_while(|s| {
             bytes += super::table::data_bytes(&[&s.table_f32]);
             bytes <= limit
         });
         fit.count().max(1)
-    }
-
-    /// The simulations the backend holds.
-    pub fn members(&self) -> &[Simulation] {
-        &self.simulations
     }
 
     /// Totals over every chunk this backend has run.
@@ -218,10 +210,7 @@ impl GpuBackend {
         .into_iter()
         .max()
         .unwrap_or(1) as u64;
-        let by_binding = limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size)
-            / record;
+        let by_binding = self.context.binding_limit() / record;
         let by_grid = limits.max_compute_workgroups_per_dimension as u64
             * limits.max_compute_workgroups_per_dimension as u64
             * self.context.workgroup_size() as u64;
@@ -248,12 +237,7 @@ impl GpuBackend {
     /// Most series samples one chunk may hold (the device's storage binding and buffer
     /// sizes).
     pub fn series_capacity(&self) -> u64 {
-        let limits = &self.context.limits;
-        let sample = std::mem::size_of::<GpuSeriesSample>() as u64;
-        limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size)
-            / sample
+        self.context.binding_limit() / std::mem::size_of::<GpuSeriesSample>() as u64
     }
 
     /// The chunks of `ready`: consecutive runs of at most [`Self::chunk_capacity`] cases

@@ -188,6 +188,14 @@ impl GpuContext {
         })
     }
 
+    /// Bytes one storage binding may hold on this device (the binding and the buffer
+    /// limits).
+    pub fn binding_limit(&self) -> u64 {
+        self.limits
+            .max_storage_buffer_binding_size
+            .min(self.limits.max_buffer_size)
+    }
+
     /// Invocations per workgroup of the kernels on this device: [`WORKGROUP_SIZE`], or
     /// [`SOFTWARE_WORKGROUP_SIZE`] on a software adapter.
     pub fn workgroup_size(&self) -> u32 {

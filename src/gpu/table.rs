@@ -59,10 +59,7 @@ impl GpuTable {
     /// Uploads `tables` (table `k` is the cases' `table_index = k`); an error when they do
     /// not fit one storage binding of the device.
     pub fn upload(ctx: &GpuContext, tables: &[&ModelTable<f32>]) -> Result<GpuTable, GpuError> {
-        let limit = ctx
-            .limits
-            .max_storage_buffer_binding_size
-            .min(ctx.limits.max_buffer_size);
+        let limit = ctx.binding_limit();
         let bytes = data_bytes(tables);
         if bytes > limit || tables.is_empty() {
             return Err(GpuError::Run {

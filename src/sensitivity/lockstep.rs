@@ -22,7 +22,8 @@ pub type MembersFactory<'a> =
 /// Samples set up at once (their simulations, about 3 MB each, held together).
 pub const GROUP_SAMPLES: usize = 256;
 
-/// Evaluates the samples `values` (each one value per input) in groups of at most `group`,
+/// Evaluates the samples `values` (each one value per input) in groups of at most
+/// `group_size`,
 /// their runs in lockstep batches on the backends `members` makes; `done(k, outputs)` gets
 /// each sample (`k` its index in `values`) as soon as its search has ended, and an error
 /// from it ends the run.
@@ -30,17 +31,18 @@ pub fn evaluate_in_lockstep<E>(
     ensemble: &Ensemble,
     base: &BaseVehicle,
     values: &[&[Value]],
-    group: usize,
+    group_size: usize,
     members: &MembersFactory<'_>,
     done: &mut dyn FnMut(usize, SampleOutputs) -> Result<(), E>,
 ) -> Result<(), E> {
-    for (g, chunk) in values.chunks(group.max(1)).enumerate() {
+    let group_size = group_size.max(1);
+    for (g, chunk) in values.chunks(group_size).enumerate() {
         let mut group = Group {
             slots: chunk
                 .par_iter()
                 .map(|v| Some(prepare(ensemble, base, v)))
                 .collect(),
-            offset: g * group.max(1),
+            offset: g * group_size,
             done: &mut *done,
         };
         group.report_ended()?;
