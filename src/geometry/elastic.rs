@@ -433,6 +433,22 @@ pub fn wheel_strips(
     Ok((sliced.strips, loaded.approach))
 }
 
+/// Every strip of [`wheel_strips`] with its contact description at the pose (`None` where
+/// the strip has no profile slice and never touches): what a strip-wise reference needs to
+/// put each strip in its own contact plane.
+pub fn wheel_strip_contacts(
+    pose: &WheelPose<'_>,
+    settings: &ElasticSettings,
+) -> Result<(Vec<Strip>, Vec<Option<WheelContact>>, f64), GeometryError> {
+    let (sliced, loaded) = solve(pose, settings)?;
+    let contacts = sliced
+        .slices
+        .iter()
+        .map(|slice| slice.as_ref().map(|s| pose.describe(s)))
+        .collect();
+    Ok((sliced.strips, contacts, loaded.approach))
+}
+
 /// The loaded patches of the wheel at its rigid pose, strip by strip (the same solution as
 /// [`elastic_wheel`]).
 pub fn elastic_patch_strips(

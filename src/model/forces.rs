@@ -35,6 +35,9 @@ pub struct WheelReport<R> {
     pub force: [R; 3],
     pub contact_angle: R,
     pub creepage: [R; 3],
+    /// Moment of the wheel's contact forces about the vertical axis through the wheelset
+    /// centre [N m].
+    pub yaw_moment: R,
 }
 
 /// Contact of every wheelset.
@@ -209,12 +212,14 @@ impl<R: Real> Model<R> {
             ws.force[1] += fy;
             ws.force[2] += fz;
             ws.roll_moment += sigma * e.arm * fz + e.rolling_radius * fy;
-            ws.yaw_moment += e.lead * fy - sigma * e.arm * fx + c * creep.mz;
+            let yaw_moment = e.lead * fy - sigma * e.arm * fx + c * creep.mz;
+            ws.yaw_moment += yaw_moment;
             ws.wheels[j] = WheelReport {
                 normal,
                 force: [fx, fy, fz],
                 contact_angle: e.contact_angle,
                 creepage: [input.creepage.xi, input.creepage.eta, input.creepage.phi],
+                yaw_moment,
             };
         }
         out
@@ -243,12 +248,14 @@ impl<R: Real> Model<R> {
             let fx = wheel.force[0];
             out.force[0] += fx;
             out.force[1] += fy;
-            out.yaw_moment -= sigma * law.semi_distance * fx;
+            let yaw_moment = -sigma * law.semi_distance * fx;
+            out.yaw_moment += yaw_moment;
             out.wheels[j] = WheelReport {
                 normal,
                 force: [fx, fy, normal],
                 contact_angle: law.conicity.atan(),
                 creepage: [wheel.creepage[0], wheel.creepage[1], R::zero()],
+                yaw_moment,
             };
         }
         out
