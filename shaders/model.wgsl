@@ -230,25 +230,78 @@ fn side_sign(j: u32) -> f32 {
     return select(-1.0, 1.0, j == 0u);
 }
 
-// One wheel's normal force and creep forces (`wheel_input` and the kernel call):
-// (normal, fx, fy, mz).
-fn wheel_force(p: Params, e: WheelEntry, sample: TableSample, sigma: f32, rail_z: f32,
-               z: f32, roll: f32, x_dot: f32, yaw: f32, yaw_dot: f32, y_rel_dot: f32,
-               roll_dot: f32) -> vec4<f32> {
+// The motion of a wheelset the creepages are formed from.
+struct ContactMotion {
+    x_dot: f32,
+    yaw: f32,
+    yaw_dot: f32,
+    y_rel_dot: f32,
+    roll_dot: f32,
+}
+
+// One contact's creep forces (fx, fy, mz) at entry `e` carrying `normal` (`contact_input`
+// and the kernel call).
+fn contact_creep(p: Params, e: WheelEntry, normal: f32, sigma: f32, m: ContactMotion)
+    -> vec3<f32> {
     let s = sin(e.contact_angle);
     let c = cos(e.contact_angle);
-    let gap_closure = sample.z_shift + sigma * e.arm * sample.roll + rail_z
-        - whole(z + sigma * e.arm * roll);
-    let normal = load_from_approach(e.approach, gap_closure * c);
-    let xi = (x_dot - sigma * e.arm * yaw_dot) / p.speed + (p.r0 - e.rolling_radius) / p.r0
+    let xi = (m.x_dot - sigma * e.arm * m.yaw_dot) / p.speed + (p.r0 - e.rolling_radius) / p.r0
         - sigma * e.arm * p.curvature;
-    let eta = ((y_rel_dot + e.rolling_radius * roll_dot) / p.speed - yaw) / c;
-    let phi = -sigma * s / p.r0 + (yaw_dot / p.speed + p.curvature) * c;
+    let eta = ((m.y_rel_dot + e.rolling_radius * m.roll_dot) / p.speed - m.yaw) / c;
+    let phi = -sigma * s / p.r0 + (m.yaw_dot / p.speed + p.curvature) * c;
     let load_root = cube_root(normal);
     let pt = Patch(e.coeff_a * load_root, e.coeff_b * load_root, p.friction * normal,
                       p.shear_modulus, e.c11, e.c22, e.c23);
-    let creep = creep_forces(pt, e.shape, xi, eta, phi);
-    return vec4<f32>(normal, creep);
+    return creep_forces(pt, e.shape, xi, eta, phi);
+}
+
+// What one contact adds to its wheelset (`ContactAction`): force in the track frame, roll
+// and yaw moments about the wheelset centre.
+struct ContactAction {
+    force: vec3<f32>,
+    roll_moment: f32,
+    yaw_moment: f32,
+}
+
+fn contact_action(e: WheelEntry, normal: f32, sigma: f32, creep: vec3<f32>) -> ContactAction {
+    let s = sin(e.contact_angle);
+    let c = cos(e.contact_angle);
+    // Contact frame: normal n = (0, -σ s, c), lateral t = (0, c, σ s).
+    let fx = creep.x;
+    let fy = creep.y * c - sigma * normal * s;
+    let fz = creep.y * sigma * s + normal * c;
+    return ContactAction(vec3<f32>(fx, fy, fz), sigma * e.arm * fz + e.rolling_radius * fy,
+                         e.lead * fy - sigma * e.arm * fx + c * creep.z);
+}
+
+// The summed action of wheel `j`'s pieces (`pieces_action`), the wheel carrying `normal`.
+fn pieces_action(p: Params, sample: TableSample, j: u32, normal: f32, sigma: f32,
+                 m: ContactMotion) -> ContactAction {
+    var sum: ContactAction;
+    for (var k = 0u; k < MAX_PIECES; k++) {
+        let e = table_piece(sample.cell, j, k);
+        let share = e.approach * normal;
+        let a = contact_action(e, share, sigma, contact_creep(p, e, share, sigma, m));
+        if (k == 0u) {
+            sum = a;
+        } else {
+            sum = ContactAction(
+                vec3<f32>(sum.force.x + a.force.x, sum.force.y + a.force.y,
+                          sum.force.z + a.force.z),
+                sum.roll_moment + whole(a.roll_moment), sum.yaw_moment + whole(a.yaw_moment));
+        }
+    }
+    return sum;
+}
+
+// `(1 - b)` of action `a` and `b` of action `o` (`ContactAction::blend`).
+fn blend_actions(a: ContactAction, o: ContactAction, b: f32) -> ContactAction {
+    let keep = 1.0 - b;
+    return ContactAction(
+        vec3<f32>(a.force.x * keep + whole(o.force.x * b), a.force.y * keep + whole(o.force.y * b),
+                  a.force.z * keep + whole(o.force.z * b)),
+        a.roll_moment * keep + whole(o.roll_moment * b),
+        a.yaw_moment * keep + whole(o.yaw_moment * b));
 }
 
 // The contact forces of wheelset `i` (`contacts_of` for one wheelset: its wheels' creep
@@ -256,18 +309,16 @@ fn wheel_force(p: Params, e: WheelEntry, sample: TableSample, sigma: f32, rail_z
 fn wheelset_contact(p: Params, i: u32, x: ptr<function, State>) -> WheelsetContact {
     let slot = layout_wheelset(i);
     let b = layout_body(slot.body);
-    let x_dot = state_rate(x, b.dof[0]);
-    let y = state_at(x, b.dof[1]);
-    let y_dot = state_rate(x, b.dof[1]);
     let z = state_at(x, b.dof[2]);
     let roll = state_at(x, b.dof[3]);
-    let roll_dot = state_rate(x, b.dof[3]);
-    let yaw = state_at(x, b.dof[5]);
-    let yaw_dot = state_rate(x, b.dof[5]);
+    let y = state_at(x, b.dof[1]);
+    let m = ContactMotion(state_rate(x, b.dof[0]), state_at(x, b.dof[5]),
+                          state_rate(x, b.dof[5]),
+                          state_rate(x, b.dof[1]) - state_rate(x, slot.track_lateral),
+                          state_rate(x, b.dof[3]));
     let y_rel = y - state_at(x, slot.track_lateral);
-    let y_rel_dot = y_dot - state_rate(x, slot.track_lateral);
     let rails = array<f32, 2>(state_at(x, slot.rail[0]), state_at(x, slot.rail[1]));
-    let sample = table_sample(y_rel, yaw);
+    let sample = table_sample(y_rel, m.yaw);
     var out: WheelsetContact;
     out.force = vec3<f32>(0.0);
     out.roll_moment = 0.0;
@@ -276,19 +327,22 @@ fn wheelset_contact(p: Params, i: u32, x: ptr<function, State>) -> WheelsetConta
         let e = sample.wheels[j];
         let sigma = side_sign(j);
         let rail_z = select(rails[1], rails[0], j == 0u);
-        let r = wheel_force(p, e, sample, sigma, rail_z, z, roll, x_dot, yaw, yaw_dot,
-                            y_rel_dot, roll_dot);
-        let normal = r.x;
-        let s = sin(e.contact_angle);
-        let c = cos(e.contact_angle);
-        // Contact frame: normal n = (0, -σ s, c), lateral t = (0, c, σ s).
-        let fx = r.y;
-        let fy = r.z * c - sigma * normal * s;
-        let fz = r.z * sigma * s + normal * c;
-        out.force = vec3<f32>(out.force.x + fx, out.force.y + fy, out.force.z + fz);
-        out.roll_moment = out.roll_moment + whole(sigma * e.arm * fz + e.rolling_radius * fy);
-        out.yaw_moment = out.yaw_moment + whole(e.lead * fy - sigma * e.arm * fx + c * r.w);
-        out.wheels[j] = WheelForce(normal, fx, fy, fz, e.contact_angle);
+        // Vertical interpenetration relative to the rigid-contact pose, then along the
+        // normal (`wheel_input`).
+        let gap_closure = sample.z_shift + sigma * e.arm * sample.roll + rail_z
+            - whole(z + sigma * e.arm * roll);
+        let normal = load_from_approach(e.approach, gap_closure * cos(e.contact_angle));
+        var act = contact_action(e, normal, sigma, contact_creep(p, e, normal, sigma, m));
+        if (sample.blend[j] > 0.0) {
+            act = blend_actions(act, pieces_action(p, sample, j, normal, sigma, m),
+                                sample.blend[j]);
+        }
+        out.force = vec3<f32>(out.force.x + act.force.x, out.force.y + act.force.y,
+                              out.force.z + act.force.z);
+        out.roll_moment = out.roll_moment + whole(act.roll_moment);
+        out.yaw_moment = out.yaw_moment + whole(act.yaw_moment);
+        out.wheels[j] = WheelForce(normal, act.force.x, act.force.y, act.force.z,
+                                   e.contact_angle);
     }
     return out;
 }

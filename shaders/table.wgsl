@@ -10,7 +10,9 @@
 // then both wheels (rolling radius, contact angle, arm, lead, approach, coeff_a, coeff_b,
 // c11, c22, c23, then the patch shape: paraboloid, bound, offset, 17 length and 17
 // own-creepage samples;
-// `PatchShape` of fastsim.wgsl, the stage before this one).
+// `PatchShape` of fastsim.wgsl, the stage before this one), the two wheels' blends, then
+// `MAX_PIECES` pieces per wheel in the wheel's layout (`approach` holding the share of the
+// wheel's normal force).
 
 @group(0) @binding(0) var<storage, read> table_data: array<f32>;
 @group(0) @binding(1) var<storage, read> table_infos: array<TableInfo>;
@@ -29,12 +31,6 @@ struct WheelEntry {
     c22: f32,
     c23: f32,
     shape: PatchShape,
-}
-
-struct TableSample {
-    roll: f32,
-    z_shift: f32,
-    wheels: array<WheelEntry, 2>,
 }
 
 struct TableCell {
@@ -61,6 +57,16 @@ struct TableWeights {
     w01: f32,
     w10: f32,
     w11: f32,
+}
+
+struct TableSample {
+    roll: f32,
+    z_shift: f32,
+    wheels: array<WheelEntry, 2>,
+    // Per wheel, how far its forces are its pieces' (its patches, each its own contact).
+    blend: array<f32, 2>,
+    // The corners and weights, for the pieces (`table_piece`).
+    cell: TableWeights,
 }
 
 fn table_field(c: TableWeights, f: u32) -> f32 {
@@ -129,6 +135,12 @@ fn table_wheel(c: TableWeights, base: u32) -> WheelEntry {
     );
 }
 
+// Piece `k` of wheel `j` (its `approach` is the piece's share of the wheel's normal force),
+// interpolated at the sample's cell.
+fn table_piece(c: TableWeights, j: u32, k: u32) -> WheelEntry {
+    return table_wheel(c, PIECE_BASE + (j * MAX_PIECES + k) * WHEEL_FIELDS);
+}
+
 // Bilinear interpolation at (`y_rel`, `yaw`), clamped to the grid.
 fn table_sample(y_rel: f32, yaw: f32) -> TableSample {
     let info = table_info;
@@ -154,5 +166,7 @@ fn table_sample(y_rel: f32, yaw: f32) -> TableSample {
         table_field(c, 0u),
         table_field(c, 1u),
         array<WheelEntry, 2>(table_wheel(c, 2u), table_wheel(c, 2u + WHEEL_FIELDS)),
+        array<f32, 2>(table_field(c, BLEND_BASE), table_field(c, BLEND_BASE + 1u)),
+        c,
     );
 }

@@ -16,6 +16,13 @@ use crate::contact::Material;
 /// At most this many patches per wheel are kept (the most loaded; more are very rare).
 pub const MAX_PATCHES: usize = 3;
 
+/// Load share of a wheel's second patch from which the wheel's forces are its patches'
+/// (each its own contact) rather than its one contact's: they blend as the second patch
+/// takes its first load (a smoothstep of its share over `0 … SECOND_PATCH_SHARE`, see
+/// [`ElasticWheel::blend`]), so that a patch appearing between two table entries adds its
+/// forces continuously.
+pub const SECOND_PATCH_SHARE: f64 = 0.05;
+
 /// Deepest rigid approach searched for the wheel load [m].
 pub(crate) const MAX_APPROACH: f64 = 3e-3;
 
@@ -73,6 +80,10 @@ pub struct ElasticWheel {
     pub contact: WheelContact,
     /// Magnitude of the resultant normal force [N].
     pub normal_force: f64,
+    /// How far the wheel's forces are its patches' (1), each its own contact, rather than
+    /// its one contact's at the load-weighted geometry (0): 0 with one patch, 1 once the
+    /// second most loaded carries [`SECOND_PATCH_SHARE`] of the load.
+    pub blend: f64,
 }
 
 impl ElasticWheel {
@@ -127,6 +138,15 @@ impl ElasticWheel {
             semi_b,
             shape,
         }
+    }
+
+    /// Each kept patch's normal force over the wheel's resultant: the patches' normals, each
+    /// along its own angle and scaled by these, sum to the wheel's normal direction.
+    pub fn normal_shares(&self) -> Vec<f64> {
+        self.patches()
+            .iter()
+            .map(|p| p.normal_force / self.normal_force)
+            .collect()
     }
 
     /// Load share of each kept patch.
@@ -379,13 +399,25 @@ pub fn elastic_wheel(
     let contacts: Vec<WheelContact> = summaries.iter().map(|p| p.contact).collect();
     // The resultant of the patch normals, each along its own contact angle.
     let (contact, normal_force) = weighted_contact(&contacts, &forces);
+    let total: f64 = forces.iter().sum();
+    let mut sorted = forces.clone();
+    sorted.sort_by(|a, b| b.total_cmp(a));
+    let second = sorted.get(1).map_or(0.0, |f| f / total);
     Ok(ElasticWheel {
         approach: loaded.approach,
         patch_count: summaries.len(),
         patches,
         contact,
         normal_force,
+        blend: patch_blend(second),
     })
+}
+
+/// The blend of a wheel whose second patch carries `share` of its load: a smoothstep from 0
+/// (one patch) to 1 at [`SECOND_PATCH_SHARE`].
+pub fn patch_blend(share: f64) -> f64 {
+    let u = (share / SECOND_PATCH_SHARE).clamp(0.0, 1.0);
+    u * u * (3.0 - 2.0 * u)
 }
 
 /// Both wheels of a pose.
@@ -433,20 +465,33 @@ pub fn wheel_strips(
     Ok((sliced.strips, loaded.approach))
 }
 
-/// Every strip of [`wheel_strips`] with its contact description at the pose (`None` where
-/// the strip has no profile slice and never touches): what a strip-wise reference needs to
-/// put each strip in its own contact plane.
+/// The strips of [`wheel_strips`], each with its contact description at the pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DescribedStrips {
+    pub strips: Vec<Strip>,
+    /// Per strip, `None` where it has no profile slice (and never touches).
+    pub contacts: Vec<Option<WheelContact>>,
+    /// Rigid vertical approach that carries the load [m].
+    pub approach: f64,
+}
+
+/// Every strip of [`wheel_strips`] with its contact description at the pose: what a
+/// strip-wise reference needs to put each strip in its own contact plane.
 pub fn wheel_strip_contacts(
     pose: &WheelPose<'_>,
     settings: &ElasticSettings,
-) -> Result<(Vec<Strip>, Vec<Option<WheelContact>>, f64), GeometryError> {
+) -> Result<DescribedStrips, GeometryError> {
     let (sliced, loaded) = solve(pose, settings)?;
     let contacts = sliced
         .slices
         .iter()
         .map(|slice| slice.as_ref().map(|s| pose.describe(s)))
         .collect();
-    Ok((sliced.strips, contacts, loaded.approach))
+    Ok(DescribedStrips {
+        strips: sliced.strips,
+        contacts,
+        approach: loaded.approach,
+    })
 }
 
 /// The loaded patches of the wheel at its rigid pose, strip by strip (the same solution as

@@ -35,7 +35,9 @@ use crate::model::layout::{
     Body, Element, WheelsetSlot, ABSENT, LAW_BUMP_STOP, LAW_PIECEWISE, LAW_SERIES_DAMPER,
     LAW_SPRING_DAMPER,
 };
-use crate::model::table::{ENTRY_FIELDS, SHAPE_BASE, WHEEL_FIELDS};
+use crate::model::table::{
+    BLEND_BASE, ENTRY_FIELDS, MAX_PIECES, PIECE_BASE, SHAPE_BASE, WHEEL_FIELDS,
+};
 use crate::model::{Params, MAX_BODIES};
 use crate::simulate::{CLIMB_DISTANCE_M, FLANGE_ANGLE_RAD, SERIES_VALUES};
 use crate::wgsl::{WgslConst, WgslField, WgslStruct};
@@ -58,6 +60,9 @@ pub fn constants() -> Vec<WgslConst> {
         u("ENTRY_FIELDS", ENTRY_FIELDS),
         u("WHEEL_FIELDS", WHEEL_FIELDS),
         u("SHAPE_BASE", SHAPE_BASE),
+        u("BLEND_BASE", BLEND_BASE),
+        u("PIECE_BASE", PIECE_BASE),
+        u("MAX_PIECES", MAX_PIECES),
         u("FS_SHAPE_SAMPLES", SHAPE_SAMPLES),
         u("FS_STRIPS", STRIPS),
         u("FS_COARSE_CELLS", COARSE_CELLS),

@@ -150,6 +150,58 @@ fn wgsl_rhs_matches_rust_f32_rhs_on_random_states() {
     assert!(worst <= 1e-4, "{worst}");
 }
 
+/// The right-hand side where wheels are their patches (each its own contact: the pieces of
+/// the table, blended in): states about the stationary one with the leading wheelset moved to
+/// y_rel 4.4–4.6 mm on the elastic tables (two patches on the left wheel) and to −0.2…+0.4
+/// and 4.7–5.5 mm on the rigid ones (two contact points), each such that some wheel's blend
+/// is above zero.
+#[test]
+fn wgsl_rhs_matches_rust_f32_rhs_where_wheels_are_their_patches() {
+    let Some(ctx) = gpu() else { return };
+    static RIGID: OnceLock<Simulation> = OnceLock::new();
+    let rigid = RIGID.get_or_init(|| {
+        let mut vehicle = crate::vehicle::Vehicle::hsfv1();
+        vehicle.contact.contact_model = crate::contact::ContactModel::Rigid;
+        Simulation::from_profiles(vehicle, "s1002", "uic60").unwrap()
+    });
+    let mut worst = 0.0f64;
+    for (sim, ranges) in [
+        (hsfv1(), vec![(4.4e-3, 4.6e-3)]),
+        (rigid, vec![(-2e-4, 4e-4), (4.7e-3, 5.5e-3)]),
+    ] {
+        let tc = track(sim, f64::INFINITY, 40.0);
+        let model64 = sim.model(&tc);
+        let (stationary, _) = crate::simulate::start_state(&model64);
+        let model = sim.model_f32(&tc);
+        let layout = &model64.layout;
+        let i = layout.leading_wheelset();
+        let k = layout.wheelset_dof(i, Dof::Y).unwrap();
+        let mut states = random_states(&model64, &stationary, 200);
+        let mut noise = Noise(0x1234_5678_9abc_def1);
+        for (n, x) in states.iter_mut().enumerate() {
+            let (lo, hi) = ranges[n % ranges.len()];
+            let u = 0.5 * (noise.next() + 1.0);
+            let track_y = layout.track_lateral(i).map_or(0.0, |t| x[t] as f64);
+            x[k] = (track_y + lo + u * (hi - lo)) as f32;
+            let yaw = layout.wheelset_dof(i, Dof::Yaw).unwrap();
+            x[yaw] *= 0.25;
+            let x64: Vec<f64> = x.iter().map(|&v| v as f64).collect();
+            let sample = model64
+                .table
+                .sample(layout.y_rel(i, &x64), layout.yaw(i, &x64));
+            assert!(
+                sample.blend.iter().any(|&b| b > 0.0),
+                "y_rel {} blends {:?}",
+                layout.y_rel(i, &x64),
+                sample.blend
+            );
+        }
+        worst = worst.max(rhs_difference(ctx, &model, &states));
+    }
+    eprintln!("rhs parity with patches as contacts: max normwise relative difference {worst:.3e}");
+    assert!(worst <= 1e-4, "{worst}");
+}
+
 /// HSFV1 with one element of each further law: a yaw damper (series damper with its
 /// stroke state) either side between the body and the leading wheelset along x at
 /// y = ±1.2 m, a lateral bump stop between the body and the trailing wheelset, and a

@@ -6,8 +6,8 @@ use super::conical::ConicalLaw;
 use super::layout::{coordinate, state_index, Layout, WheelsetSlot};
 use super::params::Params;
 use super::suspension::{add_suspension, frame_turns, Wrench};
-use super::table::{ModelTable, TableSample};
-use crate::contact::{creep_forces_shaped_batch, load_from_approach, Creepage, Patch};
+use super::table::{ModelTable, TableSample, WheelEntry, MAX_PIECES};
+use crate::contact::{creep_forces_shaped_batch, load_from_approach, Creep, Creepage, Patch};
 use crate::vehicle::{Dof, MAX_WHEELSETS};
 use crate::Real;
 
@@ -67,6 +67,52 @@ struct WheelInput<R> {
     normal: R,
     /// Sine and cosine of the contact angle.
     sin_cos: (R, R),
+}
+
+/// What one contact adds to its wheelset: the force in the track frame and the moments
+/// about the wheelset centre (roll, yaw).
+#[derive(Debug, Clone, Copy)]
+struct ContactAction<R> {
+    force: [R; 3],
+    roll_moment: R,
+    yaw_moment: R,
+}
+
+impl<R: Real> ContactAction<R> {
+    /// The action of a contact of wheel `j` at entry `e`, with kernel input `input` and
+    /// creep forces `creep`.
+    fn of(j: usize, input: &WheelInput<R>, creep: &Creep<R>, e: &WheelEntry<R>) -> Self {
+        let sigma: R = side(j);
+        let (s, c) = input.sin_cos;
+        let normal = input.normal;
+        // Contact frame: normal n = (0, −σ s, c), lateral t = (0, c, σ s).
+        let fx = creep.fx;
+        let fy = creep.fy * c - sigma * normal * s;
+        let fz = creep.fy * sigma * s + normal * c;
+        ContactAction {
+            force: [fx, fy, fz],
+            roll_moment: sigma * e.arm * fz + e.rolling_radius * fy,
+            yaw_moment: e.lead * fy - sigma * e.arm * fx + c * creep.mz,
+        }
+    }
+
+    fn add(&mut self, other: &Self) {
+        for k in 0..3 {
+            self.force[k] += other.force[k];
+        }
+        self.roll_moment += other.roll_moment;
+        self.yaw_moment += other.yaw_moment;
+    }
+
+    /// `(1 − blend)` of this action and `blend` of `other`.
+    fn blend(&self, other: &Self, blend: R) -> Self {
+        let mix = |a: R, b: R| a * (R::one() - blend) + b * blend;
+        ContactAction {
+            force: std::array::from_fn(|k| mix(self.force[k], other.force[k])),
+            roll_moment: mix(self.roll_moment, other.roll_moment),
+            yaw_moment: mix(self.yaw_moment, other.yaw_moment),
+        }
+    }
 }
 
 /// Side sign: +1 left, −1 right.
@@ -138,26 +184,41 @@ impl<R: Real> Model<R> {
         sample: &TableSample<R>,
         m: &WheelsetMotion<R>,
     ) -> WheelInput<R> {
-        let p = &self.params;
-        let (xi_, yi, zi, ri, yawi) = (
-            Dof::X.index(),
-            Dof::Y.index(),
-            Dof::Z.index(),
-            Dof::Roll.index(),
-            Dof::Yaw.index(),
-        );
-        let x_dot = m.v[xi_];
-        let (z, roll, roll_dot) = (m.q[zi], m.q[ri], m.v[ri]);
-        let (yaw, yaw_dot) = (m.q[yawi], m.v[yawi]);
-        let y_rel_dot = m.v[yi] - m.track[1];
+        let (zi, ri) = (Dof::Z.index(), Dof::Roll.index());
+        let (z, roll) = (m.q[zi], m.q[ri]);
         let e = &sample.wheels[j];
         let sigma: R = side(j);
-        let (s, c) = e.contact_angle.sin_cos();
+        let c = e.contact_angle.cos();
         // Vertical interpenetration relative to the rigid-contact pose, then along the normal.
         let rail_z = m.rail[j];
         let gap_closure =
             sample.z_shift + sigma * e.arm * sample.roll + rail_z - (z + sigma * e.arm * roll);
         let normal = load_from_approach(e.approach, gap_closure * c);
+        self.contact_input(j, e, normal, m)
+    }
+
+    /// The kernel's input for one contact of wheel `j` (the wheel's own, or one of its
+    /// pieces) at table entry `e` carrying `normal` [N].
+    fn contact_input(
+        &self,
+        j: usize,
+        e: &WheelEntry<R>,
+        normal: R,
+        m: &WheelsetMotion<R>,
+    ) -> WheelInput<R> {
+        let p = &self.params;
+        let (xi_, yi, ri, yawi) = (
+            Dof::X.index(),
+            Dof::Y.index(),
+            Dof::Roll.index(),
+            Dof::Yaw.index(),
+        );
+        let x_dot = m.v[xi_];
+        let roll_dot = m.v[ri];
+        let (yaw, yaw_dot) = (m.q[yawi], m.v[yawi]);
+        let y_rel_dot = m.v[yi] - m.track[1];
+        let sigma: R = side(j);
+        let (s, c) = e.contact_angle.sin_cos();
         // Kalker creepages (wheel minus rail material velocity over V, contact axes).
         let xi = (x_dot - sigma * e.arm * yaw_dot) / p.speed + (p.r0 - e.rolling_radius) / p.r0
             - sigma * e.arm * p.curvature;
@@ -200,29 +261,51 @@ impl<R: Real> Model<R> {
         let mut out = [WheelsetContact::default(); W];
         for (n, (input, creep)) in inputs.iter().zip(creeps).enumerate() {
             let (i, j) = (n / 2, n % 2);
-            let sigma: R = side(j);
-            let (s, c) = input.sin_cos;
             let (normal, e) = (input.normal, entry(n));
-            // Contact frame: normal n = (0, −σ s, c), lateral t = (0, c, σ s).
-            let fx = creep.fx;
-            let fy = creep.fy * c - sigma * normal * s;
-            let fz = creep.fy * sigma * s + normal * c;
+            let mut action = ContactAction::of(j, input, &creep, e);
+            if let Some(pieces) = &samples[i].pieces[j] {
+                let theirs = self.pieces_action(j, pieces, normal, &motions[i]);
+                action = action.blend(&theirs, samples[i].blend[j]);
+            }
             let ws = &mut out[i];
-            ws.force[0] += fx;
-            ws.force[1] += fy;
-            ws.force[2] += fz;
-            ws.roll_moment += sigma * e.arm * fz + e.rolling_radius * fy;
-            let yaw_moment = e.lead * fy - sigma * e.arm * fx + c * creep.mz;
-            ws.yaw_moment += yaw_moment;
+            ws.force[0] += action.force[0];
+            ws.force[1] += action.force[1];
+            ws.force[2] += action.force[2];
+            ws.roll_moment += action.roll_moment;
+            ws.yaw_moment += action.yaw_moment;
             ws.wheels[j] = WheelReport {
                 normal,
-                force: [fx, fy, fz],
+                force: action.force,
                 contact_angle: e.contact_angle,
                 creepage: [input.creepage.xi, input.creepage.eta, input.creepage.phi],
-                yaw_moment,
+                yaw_moment: action.yaw_moment,
             };
         }
         out
+    }
+
+    /// The summed action of wheel `j`'s pieces (the wheel carrying `normal` [N]): each its
+    /// own contact, all in one kernel call.
+    fn pieces_action(
+        &self,
+        j: usize,
+        pieces: &[WheelEntry<R>; MAX_PIECES],
+        normal: R,
+        m: &WheelsetMotion<R>,
+    ) -> ContactAction<R> {
+        let inputs: [WheelInput<R>; MAX_PIECES] = std::array::from_fn(|k| {
+            self.contact_input(j, &pieces[k], pieces[k].approach * normal, m)
+        });
+        let creeps = creep_forces_shaped_batch(
+            &inputs.map(|input| input.patch),
+            std::array::from_fn(|k| &pieces[k].shape),
+            &inputs.map(|input| input.creepage),
+        );
+        let mut sum = ContactAction::of(j, &inputs[0], &creeps[0], &pieces[0]);
+        for k in 1..MAX_PIECES {
+            sum.add(&ContactAction::of(j, &inputs[k], &creeps[k], &pieces[k]));
+        }
+        sum
     }
 
     /// A wheelset's contact under the conical-wheel law: both wheels' creep forces and the

@@ -7,7 +7,8 @@
 
 use crate::contact::{creep_coefficients, hertz_shape, CreepPatch, Material, PatchShape};
 use crate::error::InputError;
-use crate::geometry::{ContactTables, ElasticWheel, WheelContact};
+use crate::geometry::elastic::patch_blend;
+use crate::geometry::{ContactTables, ElasticWheel, PatchSummary, WheelContact};
 use crate::Real;
 
 /// Floats per wheel in an entry: the ten contact and ellipse fields, then the patch shape
@@ -17,8 +18,15 @@ pub const WHEEL_FIELDS: usize = SHAPE_BASE + SHAPE_FIELDS;
 pub const SHAPE_BASE: usize = 10;
 /// Floats of a [`PatchShape`] in an entry ([`PatchShape::to_fields`]).
 pub use crate::contact::simplified::SHAPE_FIELDS;
-/// Floats per entry: roll, height shift, then both wheels.
-pub const ENTRY_FIELDS: usize = 2 + 2 * WHEEL_FIELDS;
+/// Index of the two wheels' blends (how far each wheel's forces are its pieces').
+pub const BLEND_BASE: usize = 2 + 2 * WHEEL_FIELDS;
+/// Index of the pieces: [`MAX_PIECES`] per wheel, left then right, [`WHEEL_FIELDS`] each
+/// (a [`WheelEntry`] whose `approach` holds the piece's share of the wheel's normal force).
+pub const PIECE_BASE: usize = BLEND_BASE + 2;
+/// Floats per entry: roll, height shift, both wheels, their blends, their pieces.
+pub const ENTRY_FIELDS: usize = PIECE_BASE + 2 * MAX_PIECES * WHEEL_FIELDS;
+/// Contacts per wheel beside its one contact: its patches (the most loaded three).
+pub const MAX_PIECES: usize = crate::geometry::elastic::MAX_PATCHES;
 
 /// One wheel's interpolated contact data.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,6 +58,11 @@ pub struct TableSample<R> {
     /// Rigid-contact rise of the axle relative to the centred wheelset [m].
     pub z_shift: R,
     pub wheels: [WheelEntry<R>; 2],
+    /// Per wheel, how far its forces are its pieces' (1) rather than its one contact's (0).
+    pub blend: [R; 2],
+    /// Per wheel, its pieces where its blend is above zero (`approach` is the piece's share
+    /// of the wheel's normal force).
+    pub pieces: [Option<[WheelEntry<R>; MAX_PIECES]>; 2],
 }
 
 /// Contact tables flattened for the model: uniform grids in y_rel and yaw.
@@ -109,26 +122,71 @@ impl ModelTable<f64> {
         for entry in &tables.entries {
             data.push(entry.contact.roll);
             data.push(entry.z_shift);
+            let mut blends = [0.0; 2];
+            let mut pieces = [[[0.0; WHEEL_FIELDS]; MAX_PIECES]; 2];
             if let Some(elastic) = &entry.elastic {
-                for wheel in elastic {
-                    data.extend_from_slice(&elastic_fields(wheel, poisson, creep_patch)?);
-                }
-                continue;
-            }
-            for (wheel, second) in [
-                (&entry.contact.left, entry.contact.second[0]),
-                (&entry.contact.right, entry.contact.second[1]),
-            ] {
-                let first = wheel_fields(wheel, material, poisson)?;
-                let blended = match second {
-                    Some(s) => {
-                        let other = wheel_fields(&s.contact, material, poisson)?;
-                        let share = second_share(&first, &other, s.extra_gap, wheel_load);
-                        std::array::from_fn(|k| (1.0 - share) * first[k] + share * other[k])
+                for (j, wheel) in elastic.iter().enumerate() {
+                    let whole = elastic_fields(wheel, poisson, creep_patch)?;
+                    data.extend_from_slice(&whole);
+                    blends[j] = wheel.blend;
+                    pieces[j] = [unloaded_piece(&whole); MAX_PIECES];
+                    for ((piece, patch), share) in pieces[j]
+                        .iter_mut()
+                        .zip(wheel.patches())
+                        .zip(wheel.normal_shares())
+                    {
+                        *piece = patch_fields(patch, share, poisson, creep_patch)?;
                     }
-                    None => first,
-                };
-                data.extend_from_slice(&blended);
+                }
+            } else {
+                for (j, (wheel, second)) in [
+                    (&entry.contact.left, entry.contact.second[0]),
+                    (&entry.contact.right, entry.contact.second[1]),
+                ]
+                .into_iter()
+                .enumerate()
+                {
+                    let first = wheel_fields(wheel, material, poisson)?;
+                    let blended = match second {
+                        Some(s) => {
+                            let other = wheel_fields(&s.contact, material, poisson)?;
+                            let share = second_share(&first, &other, s.extra_gap, wheel_load);
+                            // Two contacts, in profile order, each with its own Hertz
+                            // ellipse under its share of the load.
+                            blends[j] = patch_blend(share);
+                            let mut two = [(first, 1.0 - share), (other, share)];
+                            if s.contact.y_wheel < wheel.y_wheel {
+                                two.swap(0, 1);
+                            }
+                            let blend: [f64; WHEEL_FIELDS] = std::array::from_fn(|k| {
+                                (1.0 - share) * first[k] + share * other[k]
+                            });
+                            let shares = normal_shares(
+                                blend[1],
+                                [two[0].0[1], two[1].0[1]],
+                                [two[0].1, two[1].1],
+                            );
+                            for (n, (fields, _)) in two.iter().enumerate() {
+                                pieces[j][n] = hertz_piece(fields, shares[n]);
+                            }
+                            for piece in &mut pieces[j][2..] {
+                                *piece = unloaded_piece(&first);
+                            }
+                            blend
+                        }
+                        None => {
+                            pieces[j] = [unloaded_piece(&first); MAX_PIECES];
+                            first
+                        }
+                    };
+                    data.extend_from_slice(&blended);
+                }
+            }
+            data.extend_from_slice(&blends);
+            for wheel in &pieces {
+                for piece in wheel {
+                    data.extend_from_slice(piece);
+                }
             }
         }
         Ok(ModelTable {
@@ -212,6 +270,70 @@ fn elastic_fields(
     ))
 }
 
+/// The fields of a piece that carries nothing (a wheel's own, share 0): never loaded, and
+/// the geometry its neighbours' interpolation meets is the wheel's.
+fn unloaded_piece(whole: &[f64; WHEEL_FIELDS]) -> [f64; WHEEL_FIELDS] {
+    let mut out = *whole;
+    out[4] = 0.0;
+    out
+}
+
+/// The shares of the wheel's normal force two contacts at angles `angles` [rad] carry so
+/// that their normals sum to the wheel's at `angle` (between them): `w1 n1 + w2 n2 = n`;
+/// `loads` (the load shares) where the two angles coincide.
+fn normal_shares(angle: f64, angles: [f64; 2], loads: [f64; 2]) -> [f64; 2] {
+    let span = (angles[1] - angles[0]).sin();
+    if span.abs() < 1e-9 {
+        return loads;
+    }
+    [
+        (angles[1] - angle).sin() / span,
+        (angle - angles[0]).sin() / span,
+    ]
+}
+
+/// A rigid candidate's fields as a piece carrying `share` of the wheel's normal force (its
+/// Hertz semi-axes scale with its own load's cube root, as the model takes them).
+fn hertz_piece(fields: &[f64; WHEEL_FIELDS], share: f64) -> [f64; WHEEL_FIELDS] {
+    let mut out = *fields;
+    out[4] = share;
+    out
+}
+
+/// The model fields of one patch of an elastic wheel as its own contact: its geometry, its
+/// share of the wheel's normal force ([`ElasticWheel::normal_shares`]), its equivalent ellipse
+/// per cube root of its own normal force, its own Kalker coefficients and shape.
+fn patch_fields(
+    patch: &PatchSummary,
+    share: f64,
+    poisson: f64,
+    creep_patch: CreepPatch,
+) -> Result<[f64; WHEEL_FIELDS], InputError> {
+    let c = &patch.contact;
+    let (a, b) = (patch.semi_a, patch.semi_b);
+    let coeffs = creep_coefficients(a / b, poisson)?;
+    let shape = match creep_patch {
+        CreepPatch::Shaped => patch.shape,
+        CreepPatch::Ellipse => PatchShape::ellipse(),
+    };
+    let root = patch.normal_force.cbrt();
+    Ok(with_shape(
+        [
+            c.rolling_radius,
+            c.contact_angle,
+            c.lateral_arm,
+            c.x_lead,
+            share,
+            a / root,
+            b / root,
+            coeffs.c11,
+            coeffs.c22,
+            coeffs.c23,
+        ],
+        &shape,
+    ))
+}
+
 /// A wheel's fields: the ten contact and ellipse fields, then `shape`.
 fn with_shape(head: [f64; SHAPE_BASE], shape: &PatchShape<f64>) -> [f64; WHEEL_FIELDS] {
     let mut out = [0.0; WHEEL_FIELDS];
@@ -275,17 +397,34 @@ impl<R: Real> ModelTable<R> {
         let d = &self.data;
         let corner = |e: usize| &d[e..e + ENTRY_FIELDS];
         let (c00, c01, c10, c11) = (corner(e00), corner(e01), corner(e10), corner(e11));
-        let mut f = [R::zero(); ENTRY_FIELDS];
-        for n in 0..ENTRY_FIELDS {
+        let mut f = [R::zero(); PIECE_BASE];
+        for n in 0..PIECE_BASE {
             f[n] = c00[n] * w00 + c01[n] * w01 + c10[n] * w10 + c11[n] * w11;
         }
+        let blend = [f[BLEND_BASE], f[BLEND_BASE + 1]];
+        // A wheel's pieces only where its blend is above zero (then at some corner).
+        let pieces = std::array::from_fn(|j| {
+            (blend[j] > R::zero()).then(|| {
+                std::array::from_fn(|n| {
+                    let base = PIECE_BASE + (j * MAX_PIECES + n) * WHEEL_FIELDS;
+                    let mut p = [R::zero(); WHEEL_FIELDS];
+                    for (m, v) in p.iter_mut().enumerate() {
+                        let i = base + m;
+                        *v = c00[i] * w00 + c01[i] * w01 + c10[i] * w10 + c11[i] * w11;
+                    }
+                    WheelEntry::from_fields(&p)
+                })
+            })
+        });
         TableSample {
             roll: f[0],
             z_shift: f[1],
             wheels: [
                 WheelEntry::from_fields(&f[2..2 + WHEEL_FIELDS]),
-                WheelEntry::from_fields(&f[2 + WHEEL_FIELDS..]),
+                WheelEntry::from_fields(&f[2 + WHEEL_FIELDS..BLEND_BASE]),
             ],
+            blend,
+            pieces,
         }
     }
 }

@@ -30,7 +30,7 @@ const TABLE_STEP_M: f64 = 1e-4;
 const MIN_TABLE_Y_M: f64 = 0.006;
 
 /// Bumped whenever the table's content or file layout changes.
-pub const CACHE_VERSION: u32 = 1;
+pub const CACHE_VERSION: u32 = 2;
 
 const MAGIC: &[u8; 8] = b"RSTABLE\n";
 
