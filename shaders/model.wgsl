@@ -274,24 +274,11 @@ fn contact_action(e: WheelEntry, normal: f32, sigma: f32, creep: vec3<f32>) -> C
                          e.lead * fy - sigma * e.arm * fx + c * creep.z);
 }
 
-// The summed action of wheel `j`'s pieces (`pieces_action`), the wheel carrying `normal`.
-fn pieces_action(p: Params, sample: TableSample, j: u32, normal: f32, sigma: f32,
-                 m: ContactMotion) -> ContactAction {
-    var sum: ContactAction;
-    for (var k = 0u; k < MAX_PIECES; k++) {
-        let e = table_piece(sample.cell, j, k);
-        let share = e.approach * normal;
-        let a = contact_action(e, share, sigma, contact_creep(p, e, share, sigma, m));
-        if (k == 0u) {
-            sum = a;
-        } else {
-            sum = ContactAction(
-                vec3<f32>(sum.force.x + a.force.x, sum.force.y + a.force.y,
-                          sum.force.z + a.force.z),
-                sum.roll_moment + whole(a.roll_moment), sum.yaw_moment + whole(a.yaw_moment));
-        }
-    }
-    return sum;
+// `a` plus `o` (`ContactAction::add`).
+fn add_actions(a: ContactAction, o: ContactAction) -> ContactAction {
+    return ContactAction(
+        vec3<f32>(a.force.x + o.force.x, a.force.y + o.force.y, a.force.z + o.force.z),
+        a.roll_moment + whole(o.roll_moment), a.yaw_moment + whole(o.yaw_moment));
 }
 
 // `(1 - b)` of action `a` and `b` of action `o` (`ContactAction::blend`).
@@ -332,10 +319,31 @@ fn wheelset_contact(p: Params, i: u32, x: ptr<function, State>) -> WheelsetConta
         let gap_closure = sample.z_shift + sigma * e.arm * sample.roll + rail_z
             - whole(z + sigma * e.arm * roll);
         let normal = load_from_approach(e.approach, gap_closure * cos(e.contact_angle));
-        var act = contact_action(e, normal, sigma, contact_creep(p, e, normal, sigma, m));
-        if (sample.blend[j] > 0.0) {
-            act = blend_actions(act, pieces_action(p, sample, j, normal, sigma, m),
-                                sample.blend[j]);
+        // The wheel's one contact, then (where its blend is above zero) its pieces, summed
+        // (`pieces_action`): one kernel call site for all, so the kernel is compiled once.
+        let blend = sample.blend[j];
+        let count = select(1u, 1u + MAX_PIECES, blend > 0.0);
+        var own: ContactAction;
+        var pieces: ContactAction;
+        for (var c = 0u; c < count; c++) {
+            var ce = e;
+            var cn = normal;
+            if (c > 0u) {
+                ce = table_piece(sample.cell, j, c - 1u);
+                cn = ce.approach * normal;
+            }
+            let a = contact_action(ce, cn, sigma, contact_creep(p, ce, cn, sigma, m));
+            if (c == 0u) {
+                own = a;
+            } else if (c == 1u) {
+                pieces = a;
+            } else {
+                pieces = add_actions(pieces, a);
+            }
+        }
+        var act = own;
+        if (blend > 0.0) {
+            act = blend_actions(own, pieces, blend);
         }
         out.force = vec3<f32>(out.force.x + act.force.x, out.force.y + act.force.y,
                               out.force.z + act.force.z);

@@ -145,6 +145,10 @@ pub struct ContactMaterial {
     /// What the creep forces see of an elastic patch: `shaped` (default) or `ellipse`.
     #[serde(default)]
     pub creep_patch: crate::contact::CreepPatch,
+    /// How many contacts a wheel is: `patches` (each patch or contact point its own, the
+    /// default) or `one`.
+    #[serde(default)]
+    pub wheel_contacts: crate::contact::WheelContacts,
     /// How an elastic patch's region is cut: `hertz-consistent` (default) or
     /// `kik-piotrowski`.
     #[serde(default)]

@@ -19,12 +19,17 @@ fn simulation(change: impl FnOnce(&mut Vehicle)) -> Simulation {
     Simulation::from_profiles(vehicle, "s1002", "uic60").unwrap()
 }
 
+/// At 10 m/s the rigid tables with one contact per wheel keep a 1 mm cycle from the centre's
+/// tread jump (the wheel's two candidate points blended into one contact); with the two points
+/// as two contacts, and on the elastic tables, the motion decays (a few µm in the tail).
 #[test]
-fn the_elastic_tables_remove_the_rigid_low_speed_cycle() {
-    // At 10 m/s the rigid tables' centre jump keeps a 1 mm cycle; with the elastic ones the
-    // motion decays (still a few µm in the tail of 300 m).
-    let ptp = |model: ContactModel| -> f64 {
-        let sim = simulation(|v| v.contact.contact_model = model);
+fn two_contacts_and_the_elastic_tables_remove_the_rigid_low_speed_cycle() {
+    use railstab::contact::WheelContacts;
+    let ptp = |model: ContactModel, contacts: WheelContacts| -> f64 {
+        let sim = simulation(|v| {
+            v.contact.contact_model = model;
+            v.contact.wheel_contacts = contacts;
+        });
         let case = RunCase {
             track: Track::straight(),
             speed_mps: 10.0,
@@ -37,12 +42,15 @@ fn the_elastic_tables_remove_the_rigid_low_speed_cycle() {
         };
         sim.run(&case, None).unwrap().classification.ptp_m
     };
-    let (rigid, elastic) = (ptp(ContactModel::Rigid), ptp(ContactModel::Elastic));
-    assert!(rigid > 5e-4, "rigid p-t-p {rigid}");
+    let one = ptp(ContactModel::Rigid, WheelContacts::One);
+    let two = ptp(ContactModel::Rigid, WheelContacts::Patches);
+    let elastic = ptp(ContactModel::Elastic, WheelContacts::Patches);
+    assert!(one > 5e-4, "rigid, one contact: p-t-p {one}");
     assert!(
-        elastic < 0.1 * rigid,
-        "elastic p-t-p {elastic}, rigid {rigid}"
+        two < 0.1 * one,
+        "rigid, two contacts: p-t-p {two}, one contact {one}"
     );
+    assert!(elastic < 0.1 * one, "elastic p-t-p {elastic}, rigid {one}");
 }
 
 #[test]

@@ -278,12 +278,13 @@ fn assert_step_halving(base: &RunCase) -> (Vec<f64>, f64) {
 /// The automatic step at low speed, where the creep-damped modes set it (1.5e-4 s at
 /// 5 m/s, 3.1e-4 s at 10 m/s): halving it changes the run's metrics (max, min, p-t-p,
 /// frequency over the tail) by less than 1 % — on the elastic tables (the decay from 4.5 mm)
-/// and on the rigid ones, whose centre jump keeps a 1 mm cycle at these speeds (the more
-/// demanding signal: the cycle is lost at λ·dt above ~2.3).
+/// and on the rigid ones with one contact per wheel, whose centre jump keeps a 1 mm cycle at
+/// these speeds (the more demanding signal: the cycle is lost at λ·dt above ~2.3).
 #[test]
 fn automatic_step_is_converged_at_low_speed() {
     let mut rigid_vehicle = Vehicle::hsfv1();
     rigid_vehicle.contact.contact_model = railstab::contact::ContactModel::Rigid;
+    rigid_vehicle.contact.wheel_contacts = railstab::contact::WheelContacts::One;
     let rigid = Simulation::from_profiles(rigid_vehicle, "s1002", "uic60").unwrap();
     for (sim, v, distance) in [
         (hsfv1(), 5.0, 80.0),

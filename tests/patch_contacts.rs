@@ -220,15 +220,10 @@ fn strip_action(
     out
 }
 
-/// `model` with every table entry's blends at zero: one contact per wheel, at the
-/// load-weighted angle.
+/// `model` with one contact per wheel (every blend zero, `wheel_contacts = "one"`).
 fn one_contact_per_wheel(model: &Model<f64>) -> Model<f64> {
-    use railstab::model::table::{BLEND_BASE, ENTRY_FIELDS};
     let mut single = model.clone();
-    for entry in single.table.data.chunks_mut(ENTRY_FIELDS) {
-        entry[BLEND_BASE] = 0.0;
-        entry[BLEND_BASE + 1] = 0.0;
-    }
+    single.table.one_contact_per_wheel();
     single
 }
 
@@ -496,16 +491,9 @@ fn wheels_of_one_patch_are_one_contact_as_before() {
             m.rhs(x, &mut dx);
             dx
         };
-        let (model32, single32) = (sim.model_f32(&track), {
-            let mut m = sim.model_f32(&track);
-            m.table = m.table.clone();
-            use railstab::model::table::{BLEND_BASE, ENTRY_FIELDS};
-            for entry in m.table.data.chunks_mut(ENTRY_FIELDS) {
-                entry[BLEND_BASE] = 0.0;
-                entry[BLEND_BASE + 1] = 0.0;
-            }
-            m
-        });
+        let model32 = sim.model_f32(&track);
+        let mut single32 = model32.clone();
+        single32.table.one_contact_per_wheel();
         for (tenths, same) in one_patch
             .iter()
             .map(|&t| (t, true))

@@ -138,6 +138,7 @@ mod tests {
         "inputs",
         "contact",
         "creep_patch",
+        "wheel_contacts",
         "patch_region",
         "contact_law",
         "observe",

@@ -1,7 +1,7 @@
 //! Command-line options shared by every command that simulates: the vehicle file, the
 //! wheel/rail pair, and the track (radius, turn, cant rule).
 
-use crate::contact::{ContactLaw, ContactModel, CreepPatch, PatchRegion};
+use crate::contact::{ContactLaw, ContactModel, CreepPatch, PatchRegion, WheelContacts};
 use crate::error::InputError;
 use crate::simulate::Simulation;
 use crate::track::{parse_radius, CantRule, Track, Turn, DEFAULT_MAX_CANT_M};
@@ -32,6 +32,12 @@ pub struct SetupArgs {
     /// (HSFV1: shaped).
     #[arg(long, value_enum)]
     pub creep_patch: Option<CreepPatch>,
+    /// How many contacts a wheel is: `patches` (each patch, or each contact point of the
+    /// rigid tables, its own where a wheel has several) or `one` (one contact per wheel at its
+    /// patches' load-weighted geometry); default: the vehicle file's `wheel_contacts`
+    /// (HSFV1: patches).
+    #[arg(long, value_enum)]
+    pub wheel_contacts: Option<WheelContacts>,
     /// How an elastic patch's region is cut from the interpenetration: `hertz-consistent`
     /// (virtual penetrations from Hertz at the patch's curvature ratio, so a Hertzian gap
     /// gives the Hertz ellipse) or `kik-piotrowski` (their ε = 0.55); default: the vehicle file's
@@ -71,6 +77,9 @@ impl SetupArgs {
         }
         if let Some(patch) = self.creep_patch {
             vehicle.contact.creep_patch = patch;
+        }
+        if let Some(contacts) = self.wheel_contacts {
+            vehicle.contact.wheel_contacts = contacts;
         }
         if let Some(region) = self.patch_region {
             vehicle.contact.patch_region = region;

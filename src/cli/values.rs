@@ -2,7 +2,7 @@
 //! core defines without knowing of clap (precision, normal-contact model, creep patch, patch
 //! region), each value with its help line.
 
-use crate::contact::{ContactLaw, ContactModel, CreepPatch, PatchRegion};
+use crate::contact::{ContactLaw, ContactModel, CreepPatch, PatchRegion, WheelContacts};
 use crate::simulate::Precision;
 use clap::builder::PossibleValue;
 use clap::ValueEnum;
@@ -48,6 +48,12 @@ value_enum!(CreepPatch {
         "The equivalent ellipse only (rigid tables always use Hertz's)";
 });
 
+value_enum!(WheelContacts {
+    Patches => "patches",
+        "Each patch (or contact point) its own contact where a wheel has several; the default";
+    One => "one", "One contact per wheel at its patches' load-weighted geometry";
+});
+
 value_enum!(PatchRegion {
     HertzConsistent => "hertz-consistent",
         "ε_x, ε_y from Hertz at the patch's effective curvature ratio: a Hertzian gap gives the \
@@ -76,6 +82,7 @@ mod tests {
         assert_eq!(round_trip::<Precision>(), ["f64", "f32"]);
         assert_eq!(round_trip::<ContactModel>(), ["elastic", "rigid"]);
         assert_eq!(round_trip::<CreepPatch>(), ["shaped", "ellipse"]);
+        assert_eq!(round_trip::<WheelContacts>(), ["patches", "one"]);
         assert_eq!(
             round_trip::<PatchRegion>(),
             ["hertz-consistent", "kik-piotrowski"]

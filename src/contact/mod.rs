@@ -69,6 +69,18 @@ pub enum CreepPatch {
     Ellipse,
 }
 
+/// How many contacts a wheel is in the dynamics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WheelContacts {
+    /// Each patch (elastic) or contact point (rigid) its own contact, blended in as a second
+    /// one takes load (`geometry::elastic::SECOND_PATCH_SHARE`); the default.
+    #[default]
+    Patches,
+    /// One contact per wheel at the load-weighted geometry of its patches (the earlier model).
+    One,
+}
+
 impl std::fmt::Display for ContactModel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {

@@ -70,7 +70,7 @@ pub struct GpuStats {
 /// Most RK4 steps per dispatch on a software (CPU-type) adapter. Mesa's llvmpipe (lavapipe)
 /// ends every loop of an invocation once the invocation has run 65 535 loop iterations in
 /// all (gallivm's loop limiter, counted over nested loops), silently. One RK4 step of HSFV1
-/// runs about 1 700 (4 right-hand sides, each with 4 FASTSIM calls of 8 strips x 10
+/// runs about 1 700 without patches as contacts (4 right-hand sides, each with 4 FASTSIM calls of 8 strips x 10
 /// interleaved cell steps and its loops over the layout, and 4 passes over the state), so a
 /// dispatch must stay well below 36 steps there: 16 leaves room for the sample-time checks.
 /// A larger layout gets fewer ([`software_steps_per_dispatch`]).

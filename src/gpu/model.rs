@@ -158,15 +158,19 @@ pub fn check_layout(layout: &Layout<f32>) -> Result<(), GpuError> {
 /// counts them (every pass of every loop; see
 /// [`SOFTWARE_MAX_STEPS_PER_DISPATCH`](super::backend::SOFTWARE_MAX_STEPS_PER_DISPATCH)):
 /// per right-hand side the velocity copy, the elements (and their piecewise points), the
-/// wheelsets and their two wheels' FASTSIM calls (8 strips of 10 interleaved cells), the
+/// wheelsets and their two wheels' FASTSIM calls (8 strips of 10 interleaved cells; each wheel
+/// one call and one per patch, counted as if every wheel had its patches), the
 /// bodies; four of them, and four passes over the state.
 pub fn loop_iterations_per_step(layout: &Layout<f32>) -> u64 {
     let fastsim = 8 + 8 * 10;
+    // Each wheel's contacts: its own and, where the table blends in its patches, those too
+    // (counted always: a table may hold them anywhere).
+    let contacts = 1 + crate::model::table::MAX_PIECES as u64;
     let points = layout.points.len() as u64;
     let rhs = layout.n_dof as u64
         + layout.elements.len() as u64
         + points
-        + layout.wheelsets.len() as u64 * (2 + 2 * fastsim)
+        + layout.wheelsets.len() as u64 * (2 + 2 * contacts * (1 + fastsim))
         + layout.bodies.len() as u64;
     4 * rhs + 4 * layout.n_state as u64
 }

@@ -1273,3 +1273,28 @@ fn capacity_cost() {
         );
     }
 }
+
+/// Runs that start where a wheel has two patches (y0 4.5 mm: the table blends in the patches
+/// as contacts) or pass there end as on the CPU f32 path (the kernel's extra FASTSIM calls
+/// count against llvmpipe's loop limit: [`super::model::loop_iterations_per_step`]), and as
+/// with one contact per wheel within a few per cent.
+#[test]
+fn runs_through_two_patch_entries_match_the_cpu() {
+    let Some(ctx) = gpu() else { return };
+    let cases: Vec<_> = [0.0045, 0.0044, 0.006]
+        .iter()
+        .map(|&y0| batch::case(f64::INFINITY, 40.0, y0, 20.0))
+        .collect();
+    let gpu =
+        super::GpuBackend::with_context(ctx.clone(), hsfv1().clone(), Default::default()).unwrap();
+    for (case, g) in cases.iter().zip(batch::run(&gpu, &cases)) {
+        let c = batch::cpu_f32(case);
+        eprintln!(
+            "y0 {}: gpu {} {:?} | cpu {} {:?}",
+            case.y0_m, g.status, g.ptp_m, c.status, c.ptp_m
+        );
+        assert_eq!(g.status, c.status, "y0 {}", case.y0_m);
+        let (gp, cp) = (g.ptp_m.unwrap(), c.ptp_m.unwrap());
+        assert!((gp - cp).abs() <= 1e-3 * cp, "y0 {}: {gp} {cp}", case.y0_m);
+    }
+}

@@ -246,20 +246,37 @@ fn elastic_fields(
         ));
     }
     let patch = w.kernel_patch();
-    let (a, b) = (patch.semi_a, patch.semi_b);
+    let root = n.cbrt();
+    let approach = w.approach * c.contact_angle.cos() / (root * root);
+    let ellipse = (patch.semi_a, patch.semi_b);
+    contact_fields(c, approach, ellipse, n, &patch.shape, creep_patch, poisson)
+}
+
+/// A contact's fields: its geometry `c`, its normal field `normal` (the approach coefficient,
+/// or a patch's share of the wheel's normal force), its ellipse `(a, b)` [m] under `load` [N]
+/// (stored per `load^{1/3}`) with its Kalker coefficients, and its shape (or the ellipse's).
+fn contact_fields(
+    c: &WheelContact,
+    normal: f64,
+    (a, b): (f64, f64),
+    load: f64,
+    shape: &PatchShape<f64>,
+    creep_patch: CreepPatch,
+    poisson: f64,
+) -> Result<[f64; WHEEL_FIELDS], InputError> {
     let shape = match creep_patch {
-        CreepPatch::Shaped => patch.shape,
+        CreepPatch::Shaped => *shape,
         CreepPatch::Ellipse => PatchShape::ellipse(),
     };
     let coeffs = creep_coefficients(a / b, poisson)?;
-    let root = n.cbrt();
+    let root = load.cbrt();
     Ok(with_shape(
         [
             c.rolling_radius,
             c.contact_angle,
             c.lateral_arm,
             c.x_lead,
-            w.approach * c.contact_angle.cos() / (root * root),
+            normal,
             a / root,
             b / root,
             coeffs.c11,
@@ -309,29 +326,16 @@ fn patch_fields(
     poisson: f64,
     creep_patch: CreepPatch,
 ) -> Result<[f64; WHEEL_FIELDS], InputError> {
-    let c = &patch.contact;
-    let (a, b) = (patch.semi_a, patch.semi_b);
-    let coeffs = creep_coefficients(a / b, poisson)?;
-    let shape = match creep_patch {
-        CreepPatch::Shaped => patch.shape,
-        CreepPatch::Ellipse => PatchShape::ellipse(),
-    };
-    let root = patch.normal_force.cbrt();
-    Ok(with_shape(
-        [
-            c.rolling_radius,
-            c.contact_angle,
-            c.lateral_arm,
-            c.x_lead,
-            share,
-            a / root,
-            b / root,
-            coeffs.c11,
-            coeffs.c22,
-            coeffs.c23,
-        ],
-        &shape,
-    ))
+    let ellipse = (patch.semi_a, patch.semi_b);
+    contact_fields(
+        &patch.contact,
+        share,
+        ellipse,
+        patch.normal_force,
+        &patch.shape,
+        creep_patch,
+        poisson,
+    )
 }
 
 /// A wheel's fields: the ten contact and ellipse fields, then `shape`.
@@ -368,6 +372,15 @@ fn wheel_fields(
 }
 
 impl<R: Real> ModelTable<R> {
+    /// Every wheel one contact at its patches' load-weighted geometry: every blend zero
+    /// (`contact.wheel_contacts = "one"`).
+    pub fn one_contact_per_wheel(&mut self) {
+        for entry in self.data.chunks_mut(ENTRY_FIELDS) {
+            entry[BLEND_BASE] = R::zero();
+            entry[BLEND_BASE + 1] = R::zero();
+        }
+    }
+
     /// Highest lateral shift covered [m].
     pub fn y_max(&self) -> R {
         self.y_min + self.y_step * R::of((self.y_count - 1) as f64)

@@ -13,7 +13,7 @@
 //! half-written file. A cache made by another build of the same version with changed table
 //! code is not detected: delete the folder after changing the code.
 
-use crate::contact::{ContactLaw, ContactModel, Material};
+use crate::contact::{ContactLaw, ContactModel, Material, WheelContacts};
 use crate::digest::TextDigest;
 use crate::error::InputError;
 use crate::geometry::{ContactPair, ContactTables, ElasticSettings, GeometryError, TableGrid};
@@ -60,8 +60,9 @@ pub fn model_table(
     let mut hash = TextDigest::new();
     write!(
         hash,
-        "{model:?}\n{settings:?}\n{:?}\n{:?}\n{:?} {:?}\n{pair:?}",
+        "{model:?}\n{settings:?}\n{:?} {:?}\n{:?}\n{:?} {:?}\n{pair:?}",
         c.creep_patch,
+        c.wheel_contacts,
         TableGrid::standard(),
         c.shear_modulus_pa,
         c.poisson_ratio,
@@ -105,13 +106,16 @@ pub fn model_table(
         }
     }
     .map_err(|e| InputError::parameter("contact tables", &pair.wheel_name, e.to_string()))?;
-    let table = ModelTable::build(
+    let mut table = ModelTable::build(
         &tables,
         c.shear_modulus_pa,
         c.poisson_ratio,
         wheel_load,
         c.creep_patch,
     )?;
+    if c.wheel_contacts == WheelContacts::One {
+        table.one_contact_per_wheel();
+    }
     if let Some(file) = &file {
         // A cache that cannot be written costs only the next run's time.
         if let Err(e) = write(file, &key, &table, note.as_deref()) {
