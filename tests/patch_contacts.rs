@@ -531,7 +531,11 @@ fn two_patches_are_two_contacts_that_share_the_load() {
     ] {
         let sample = sim.table.sample(y, 0.0);
         let whole = sample.wheels[0];
-        let pieces = sample.pieces[0].expect("the wheel is its pieces here");
+        assert!(
+            sample.blend[0] > 0.0,
+            "{label}: the wheel is its pieces here"
+        );
+        let pieces = sim.table.pieces(&sample, 0);
         let loaded: Vec<_> = pieces.iter().filter(|p| p.approach > 0.0).collect();
         assert_eq!(loaded.len(), 2, "{label}");
         let angles: Vec<f64> = loaded.iter().map(|p| p.contact_angle).collect();

@@ -263,9 +263,11 @@ impl<R: Real> Model<R> {
             let (i, j) = (n / 2, n % 2);
             let (normal, e) = (input.normal, entry(n));
             let mut action = ContactAction::of(j, input, &creep, e);
-            if let Some(pieces) = &samples[i].pieces[j] {
-                let theirs = self.pieces_action(j, pieces, normal, &motions[i]);
-                action = action.blend(&theirs, samples[i].blend[j]);
+            let blend = samples[i].blend[j];
+            if blend > R::zero() {
+                let pieces = self.table.pieces(&samples[i], j);
+                let theirs = self.pieces_action(j, &pieces, normal, &motions[i]);
+                action = action.blend(&theirs, blend);
             }
             let ws = &mut out[i];
             ws.force[0] += action.force[0];

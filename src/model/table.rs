@@ -60,9 +60,17 @@ pub struct TableSample<R> {
     pub wheels: [WheelEntry<R>; 2],
     /// Per wheel, how far its forces are its pieces' (1) rather than its one contact's (0).
     pub blend: [R; 2],
-    /// Per wheel, its pieces where its blend is above zero (`approach` is the piece's share
-    /// of the wheel's normal force).
-    pub pieces: [Option<[WheelEntry<R>; MAX_PIECES]>; 2],
+    /// Where the sample lies: its four entries' starts and weights (for
+    /// [`ModelTable::pieces`]).
+    pub corners: Corners<R>,
+}
+
+/// The four table entries a sample interpolates: their starts in [`ModelTable::data`] and
+/// their bilinear weights.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Corners<R> {
+    pub starts: [usize; 4],
+    pub weights: [R; 4],
 }
 
 /// Contact tables flattened for the model: uniform grids in y_rel and yaw.
@@ -415,20 +423,6 @@ impl<R: Real> ModelTable<R> {
             f[n] = c00[n] * w00 + c01[n] * w01 + c10[n] * w10 + c11[n] * w11;
         }
         let blend = [f[BLEND_BASE], f[BLEND_BASE + 1]];
-        // A wheel's pieces only where its blend is above zero (then at some corner).
-        let pieces = std::array::from_fn(|j| {
-            (blend[j] > R::zero()).then(|| {
-                std::array::from_fn(|n| {
-                    let base = PIECE_BASE + (j * MAX_PIECES + n) * WHEEL_FIELDS;
-                    let mut p = [R::zero(); WHEEL_FIELDS];
-                    for (m, v) in p.iter_mut().enumerate() {
-                        let i = base + m;
-                        *v = c00[i] * w00 + c01[i] * w01 + c10[i] * w10 + c11[i] * w11;
-                    }
-                    WheelEntry::from_fields(&p)
-                })
-            })
-        });
         TableSample {
             roll: f[0],
             z_shift: f[1],
@@ -437,8 +431,30 @@ impl<R: Real> ModelTable<R> {
                 WheelEntry::from_fields(&f[2 + WHEEL_FIELDS..BLEND_BASE]),
             ],
             blend,
-            pieces,
+            corners: Corners {
+                starts: [e00, e01, e10, e11],
+                weights: [w00, w01, w10, w11],
+            },
         }
+    }
+
+    /// The pieces of wheel `j` (its patches as contacts; `approach` is each one's share of
+    /// the wheel's normal force) at `sample`, interpolated as [`Self::sample`] interpolates.
+    pub fn pieces(&self, sample: &TableSample<R>, j: usize) -> [WheelEntry<R>; MAX_PIECES] {
+        let Corners { starts, weights } = sample.corners;
+        let d = &self.data;
+        std::array::from_fn(|n| {
+            let base = PIECE_BASE + (j * MAX_PIECES + n) * WHEEL_FIELDS;
+            let mut p = [R::zero(); WHEEL_FIELDS];
+            for (m, v) in p.iter_mut().enumerate() {
+                let i = base + m;
+                *v = d[starts[0] + i] * weights[0]
+                    + d[starts[1] + i] * weights[1]
+                    + d[starts[2] + i] * weights[2]
+                    + d[starts[3] + i] * weights[3];
+            }
+            WheelEntry::from_fields(&p)
+        })
     }
 }
 
