@@ -284,6 +284,11 @@ mod tests {
             assert_eq!(info.series[k] as usize, index.unwrap(), "series {k}");
         }
         assert_eq!(info.series[1] as usize, 21 + lead_y);
-        assert!(loop_iterations_per_step(layout) < 2000);
+        // Four right-hand sides, each with every wheel's own FASTSIM call and its three
+        // patches' (as if every wheel had them): about 6 000 passes, so five RK4 steps per
+        // dispatch on llvmpipe.
+        let per_step = loop_iterations_per_step(layout);
+        assert!((5000..6500).contains(&per_step), "{per_step}");
+        assert_eq!(crate::gpu::backend::software_steps_per_dispatch(layout), 5);
     }
 }
