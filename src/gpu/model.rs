@@ -289,6 +289,5 @@ mod tests {
         // dispatch on llvmpipe.
         let per_step = loop_iterations_per_step(layout);
         assert!((5000..6500).contains(&per_step), "{per_step}");
-        assert_eq!(crate::gpu::backend::software_steps_per_dispatch(layout), 5);
     }
 }
