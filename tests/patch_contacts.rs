@@ -107,20 +107,8 @@ fn setup() -> Setup {
 /// yaw 0) under `motion`.
 fn model_action(s: &Setup, model: &Model<f64>, y_rel: f64, motion: Motion) -> WheelAction {
     let layout = &model.layout;
-    let n = layout.n_dof;
     let i = layout.leading_wheelset();
-    let mut x = vec![0.0; layout.n_state];
-    let sample = model.table.sample(y_rel, 0.0);
-    let set = |x: &mut [f64], dof: Dof, q: f64, v: f64| {
-        let k = layout.wheelset_dof(i, dof).unwrap();
-        x[k] = q;
-        x[n + k] = v;
-    };
-    set(&mut x, Dof::Y, y_rel, SPEED * motion.y_rate);
-    set(&mut x, Dof::X, 0.0, SPEED * motion.x_rate);
-    set(&mut x, Dof::Z, sample.z_shift, 0.0);
-    set(&mut x, Dof::Roll, sample.roll, 0.0);
-    set(&mut x, Dof::Yaw, 0.0, SPEED * motion.yaw_rate);
+    let mut x = state_at(model, y_rel, 0.0, motion);
     let rigid = s.pair.solve(y_rel, 0.0, 0.0).unwrap();
     for (j, side) in [WheelSide::Left, WheelSide::Right].into_iter().enumerate() {
         let pose = WheelPose {
@@ -443,20 +431,21 @@ fn wheel_forces_against_strip_wise_fastsim_over_the_lateral_range() {
     assert!(c.pieces[1].is_some() && c.single[1].is_some());
 }
 
-/// A state of `model` with its leading wheelset at `y_rel` and yaw `yaw`, at the rigid pose's
-/// height and roll, moving with `motion` (the other coordinates at zero).
-fn state_at(model: &Model<f64>, y_rel: f64, yaw: f64, motion: Motion) -> Vec<f64> {
+/// A state of `model` with its leading wheelset at `y_rel` (yaw 0: a table node), `dz` [m]
+/// from the rigid pose's height, at its roll, moving with `motion` (the other coordinates at
+/// zero).
+fn state_at(model: &Model<f64>, y_rel: f64, dz: f64, motion: Motion) -> Vec<f64> {
     let layout = &model.layout;
     let n = layout.n_dof;
     let i = layout.leading_wheelset();
-    let sample = model.table.sample(y_rel, yaw);
+    let sample = model.table.sample(y_rel, 0.0);
     let mut x = vec![0.0; layout.n_state];
     for (dof, q, v) in [
         (Dof::Y, y_rel, SPEED * motion.y_rate),
         (Dof::X, 0.0, SPEED * motion.x_rate),
-        (Dof::Z, sample.z_shift - 1e-4, 0.0),
+        (Dof::Z, sample.z_shift + dz, 0.0),
         (Dof::Roll, sample.roll, 0.0),
-        (Dof::Yaw, yaw, SPEED * motion.yaw_rate),
+        (Dof::Yaw, 0.0, SPEED * motion.yaw_rate),
     ] {
         let k = layout.wheelset_dof(i, dof).unwrap();
         x[k] = q;
@@ -501,7 +490,7 @@ fn wheels_of_one_patch_are_one_contact_as_before() {
         {
             let y = tenths as f64 * 1e-4;
             for motion in MOTIONS {
-                let x = state_at(&model, y, 0.0, motion);
+                let x = state_at(&model, y, -1e-4, motion);
                 let blends = model.table.sample(y, 0.0).blend;
                 assert_eq!(blends.iter().all(|&b| b == 0.0), same, "y {y} {blends:?}");
                 let (a, b) = (rhs(&model, &x), rhs(&single, &x));
@@ -597,7 +586,7 @@ fn two_patches_are_two_contacts_that_share_the_load() {
     let track = rigid.track_case(&Track::straight(), SPEED).unwrap();
     let model = rigid.model(&track);
     let single = one_contact_per_wheel(&model);
-    let x = state_at(&model, 5e-3, 0.0, MOTIONS[0]);
+    let x = state_at(&model, 5e-3, -1e-4, MOTIONS[0]);
     let (a, b) = (model.contact_report(&x), single.contact_report(&x));
     let i = model.layout.leading_wheelset();
     let (wa, wb) = (a.wheels[i][0], b.wheels[i][0]);

@@ -80,10 +80,6 @@ pub struct ElasticWheel {
     pub contact: WheelContact,
     /// Magnitude of the resultant normal force [N].
     pub normal_force: f64,
-    /// How far the wheel's forces are its patches' (1), each its own contact, rather than
-    /// its one contact's at the load-weighted geometry (0): 0 with one patch, 1 once the
-    /// second most loaded carries [`SECOND_PATCH_SHARE`] of the load.
-    pub blend: f64,
 }
 
 impl ElasticWheel {
@@ -138,6 +134,15 @@ impl ElasticWheel {
             semi_b,
             shape,
         }
+    }
+
+    /// How far the wheel's forces are its patches' (1), each its own contact, rather than
+    /// its one contact's at the load-weighted geometry (0): 0 with one patch, 1 once the
+    /// second most loaded carries [`SECOND_PATCH_SHARE`] of the load ([`patch_blend`]).
+    pub fn blend(&self) -> f64 {
+        let mut shares = self.load_shares();
+        shares.sort_by(|a, b| b.total_cmp(a));
+        patch_blend(shares.get(1).copied().unwrap_or(0.0))
     }
 
     /// Each kept patch's normal force over the wheel's resultant: the patches' normals, each
@@ -399,17 +404,12 @@ pub fn elastic_wheel(
     let contacts: Vec<WheelContact> = summaries.iter().map(|p| p.contact).collect();
     // The resultant of the patch normals, each along its own contact angle.
     let (contact, normal_force) = weighted_contact(&contacts, &forces);
-    let total: f64 = forces.iter().sum();
-    let mut sorted = forces.clone();
-    sorted.sort_by(|a, b| b.total_cmp(a));
-    let second = sorted.get(1).map_or(0.0, |f| f / total);
     Ok(ElasticWheel {
         approach: loaded.approach,
         patch_count: summaries.len(),
         patches,
         contact,
         normal_force,
-        blend: patch_blend(second),
     })
 }
 

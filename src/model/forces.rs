@@ -188,21 +188,23 @@ impl<R: Real> Model<R> {
         let (z, roll) = (m.q[zi], m.q[ri]);
         let e = &sample.wheels[j];
         let sigma: R = side(j);
-        let c = e.contact_angle.cos();
+        let sin_cos = e.contact_angle.sin_cos();
         // Vertical interpenetration relative to the rigid-contact pose, then along the normal.
         let rail_z = m.rail[j];
         let gap_closure =
             sample.z_shift + sigma * e.arm * sample.roll + rail_z - (z + sigma * e.arm * roll);
-        let normal = load_from_approach(e.approach, gap_closure * c);
-        self.contact_input(j, e, normal, m)
+        let normal = load_from_approach(e.approach, gap_closure * sin_cos.1);
+        self.contact_input(j, e, sin_cos, normal, m)
     }
 
     /// The kernel's input for one contact of wheel `j` (the wheel's own, or one of its
-    /// pieces) at table entry `e` carrying `normal` [N].
+    /// pieces) at table entry `e` (its contact angle's sine and cosine `sin_cos`) carrying
+    /// `normal` [N].
     fn contact_input(
         &self,
         j: usize,
         e: &WheelEntry<R>,
+        (s, c): (R, R),
         normal: R,
         m: &WheelsetMotion<R>,
     ) -> WheelInput<R> {
@@ -218,7 +220,6 @@ impl<R: Real> Model<R> {
         let (yaw, yaw_dot) = (m.q[yawi], m.v[yawi]);
         let y_rel_dot = m.v[yi] - m.track[1];
         let sigma: R = side(j);
-        let (s, c) = e.contact_angle.sin_cos();
         // Kalker creepages (wheel minus rail material velocity over V, contact axes).
         let xi = (x_dot - sigma * e.arm * yaw_dot) / p.speed + (p.r0 - e.rolling_radius) / p.r0
             - sigma * e.arm * p.curvature;
@@ -296,7 +297,8 @@ impl<R: Real> Model<R> {
         m: &WheelsetMotion<R>,
     ) -> ContactAction<R> {
         let inputs: [WheelInput<R>; MAX_PIECES] = std::array::from_fn(|k| {
-            self.contact_input(j, &pieces[k], pieces[k].approach * normal, m)
+            let e = &pieces[k];
+            self.contact_input(j, e, e.contact_angle.sin_cos(), e.approach * normal, m)
         });
         let creeps = creep_forces_shaped_batch(
             &inputs.map(|input| input.patch),

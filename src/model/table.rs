@@ -14,6 +14,9 @@ use crate::Real;
 /// Floats per wheel in an entry: the ten contact and ellipse fields, then the patch shape
 /// ([`SHAPE_FIELDS`]).
 pub const WHEEL_FIELDS: usize = SHAPE_BASE + SHAPE_FIELDS;
+/// Index within a wheel's fields of its approach coefficient (a piece's share of the
+/// wheel's normal force).
+const NORMAL_FIELD: usize = 4;
 /// Index of the shape within a wheel's fields.
 pub const SHAPE_BASE: usize = 10;
 /// Floats of a [`PatchShape`] in an entry ([`PatchShape::to_fields`]).
@@ -136,8 +139,8 @@ impl ModelTable<f64> {
                 for (j, wheel) in elastic.iter().enumerate() {
                     let whole = elastic_fields(wheel, poisson, creep_patch)?;
                     data.extend_from_slice(&whole);
-                    blends[j] = wheel.blend;
-                    pieces[j] = [unloaded_piece(&whole); MAX_PIECES];
+                    blends[j] = wheel.blend();
+                    pieces[j] = [with_share(&whole, 0.0); MAX_PIECES];
                     for ((piece, patch), share) in pieces[j]
                         .iter_mut()
                         .zip(wheel.patches())
@@ -175,15 +178,15 @@ impl ModelTable<f64> {
                                 [two[0].1, two[1].1],
                             );
                             for (n, (fields, _)) in two.iter().enumerate() {
-                                pieces[j][n] = hertz_piece(fields, shares[n]);
+                                pieces[j][n] = with_share(fields, shares[n]);
                             }
                             for piece in &mut pieces[j][2..] {
-                                *piece = unloaded_piece(&first);
+                                *piece = with_share(&first, 0.0);
                             }
                             blend
                         }
                         None => {
-                            pieces[j] = [unloaded_piece(&first); MAX_PIECES];
+                            pieces[j] = [with_share(&first, 0.0); MAX_PIECES];
                             first
                         }
                     };
@@ -230,8 +233,8 @@ fn second_share(
     extra_gap: f64,
     wheel_load: f64,
 ) -> f64 {
-    let (angle1, approach1) = (first[1], first[4]);
-    let (angle2, approach2) = (second[1], second[4]);
+    let (angle1, approach1) = (first[1], first[NORMAL_FIELD]);
+    let (angle2, approach2) = (second[1], second[NORMAL_FIELD]);
     let vertical = approach1 * wheel_load.powf(2.0 / 3.0) / angle1.cos();
     let d2 = ((vertical - extra_gap) * angle2.cos()).max(0.0);
     let load2 = (d2 / approach2).powf(1.5);
@@ -295,11 +298,14 @@ fn contact_fields(
     ))
 }
 
-/// The fields of a piece that carries nothing (a wheel's own, share 0): never loaded, and
-/// the geometry its neighbours' interpolation meets is the wheel's.
-fn unloaded_piece(whole: &[f64; WHEEL_FIELDS]) -> [f64; WHEEL_FIELDS] {
-    let mut out = *whole;
-    out[4] = 0.0;
+/// A contact's fields as a piece carrying `share` of the wheel's normal force (in the field
+/// the wheel's own contact holds its approach coefficient in). A rigid candidate keeps its
+/// Hertz coefficients (the model scales its semi-axes with its own load's cube root); a
+/// slot without a patch is the wheel's own contact at share 0, so that its neighbours'
+/// interpolation meets the wheel's geometry.
+fn with_share(fields: &[f64; WHEEL_FIELDS], share: f64) -> [f64; WHEEL_FIELDS] {
+    let mut out = *fields;
+    out[NORMAL_FIELD] = share;
     out
 }
 
@@ -315,14 +321,6 @@ fn normal_shares(angle: f64, angles: [f64; 2], loads: [f64; 2]) -> [f64; 2] {
         (angles[1] - angle).sin() / span,
         (angle - angles[0]).sin() / span,
     ]
-}
-
-/// A rigid candidate's fields as a piece carrying `share` of the wheel's normal force (its
-/// Hertz semi-axes scale with its own load's cube root, as the model takes them).
-fn hertz_piece(fields: &[f64; WHEEL_FIELDS], share: f64) -> [f64; WHEEL_FIELDS] {
-    let mut out = *fields;
-    out[4] = share;
-    out
 }
 
 /// The model fields of one patch of an elastic wheel as its own contact: its geometry, its
@@ -466,7 +464,7 @@ impl<R: Real> WheelEntry<R> {
             contact_angle: w[1],
             arm: w[2],
             lead: w[3],
-            approach: w[4],
+            approach: w[NORMAL_FIELD],
             coeff_a: w[5],
             coeff_b: w[6],
             c11: w[7],
